@@ -1,0 +1,77 @@
+cmake_minimum_required(VERSION 3.20)
+project(silt VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(SILT_USE_DOUBLE "Use double instead of float for particle data" OFF)
+option(SILT_NATIVE "Optimise for this machine's CPU (-march=native)" ON)
+option(SILT_BUILD_TESTS "Build the test suite" ON)
+option(SILT_BUILD_BENCHMARKS "Build the Google Benchmark micro benchmarks" ON)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(OpenMP REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(tinyobjloader REQUIRED)
+
+find_package(Git QUIET)
+set(SILT_GIT_REVISION "unknown")
+if(GIT_FOUND)
+  execute_process(COMMAND ${GIT_EXECUTABLE} rev-parse --short HEAD WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
+                  OUTPUT_VARIABLE SILT_GIT_REVISION OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+  if(NOT SILT_GIT_REVISION)
+    set(SILT_GIT_REVISION "unknown")
+  endif()
+endif()
+configure_file(src/silt/version.h.in ${CMAKE_BINARY_DIR}/generated/silt/version.h @ONLY)
+
+add_library(silt_core STATIC
+  src/silt/core/neighbour_grid.cpp
+  src/silt/fluid/density.cpp
+  src/silt/fluid/tait.cpp
+  src/silt/fluid/forces.cpp
+  src/silt/fluid/xsph.cpp
+  src/silt/boundary/boundary_particles.cpp
+  src/silt/boundary/mesh.cpp
+  src/silt/boundary/sampling.cpp
+  src/silt/scene/scene.cpp
+  src/silt/scene/scene_parser.cpp
+  src/silt/scene/fill.cpp
+  src/silt/scene/emitters.cpp
+  src/silt/sim/build_world.cpp
+  src/silt/sim/step.cpp
+  src/silt/sim/domain.cpp
+  src/silt/sim/run.cpp
+  src/silt/io/atomic_file.cpp
+  src/silt/io/frame.cpp
+  src/silt/io/stats.cpp
+  src/silt/io/output_directory.cpp
+)
+target_include_directories(silt_core PUBLIC src ${CMAKE_BINARY_DIR}/generated)
+target_link_libraries(silt_core PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX nlohmann_json::nlohmann_json tinyobjloader::tinyobjloader)
+target_compile_options(silt_core PUBLIC -Wall -Wextra)
+if(SILT_USE_DOUBLE)
+  target_compile_definitions(silt_core PUBLIC SILT_USE_DOUBLE)
+endif()
+if(SILT_NATIVE)
+  target_compile_options(silt_core PUBLIC -march=native)
+endif()
+
+add_executable(silt src/silt/app/main.cpp src/silt/app/progress.cpp src/silt/app/bench.cpp)
+target_link_libraries(silt PRIVATE silt_core CLI11::CLI11)
+
+if(SILT_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(SILT_BUILD_BENCHMARKS)
+  find_package(benchmark QUIET)
+  if(benchmark_FOUND)
+    add_subdirectory(bench)
+  endif()
+endif()

@@ -1,0 +1,89 @@
+#include "silt/app/bench.h"
+
+#include <omp.h>
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "silt/sim/step.h"
+#include "silt/sim/world.h"
+
+namespace silt {
+namespace {
+
+// A cube of water at rest in a closed tank twice its height: about
+// `particles` particles, 30-40 neighbours each.
+Scene benchScene(int particles) {
+  Scene s;
+  s.file = "(bench)";
+  const double dx = 0.01;
+  const int side = int(std::round(std::cbrt(double(particles))));
+  const double length = side * dx;
+  s.simulation.particleSpacing = dx;
+  s.simulation.speedOfSound = 10 * std::sqrt(2 * 9.81 * length);
+  s.domainMin = Vec3d(-0.1, -0.1, -0.1);
+  s.domainMax = Vec3d(length + 0.1, 2 * length + 0.1, length + 0.1);
+  MaterialSpec water;
+  water.name = "water";
+  s.materials.push_back(water);
+  BodySpec body;
+  body.shape.kind = ShapeSpec::Kind::Box;
+  body.shape.min = Vec3d(0, 0, 0);
+  body.shape.max = Vec3d(length, length, length);
+  s.bodies.push_back(body);
+  BoundarySpec tank;
+  tank.shape.kind = ShapeSpec::Kind::Box;
+  tank.shape.min = Vec3d(-0.5 * dx, -0.5 * dx, -0.5 * dx);
+  tank.shape.max = Vec3d(length + 0.5 * dx, 2 * length, length + 0.5 * dx);
+  s.boundaries.push_back(tank);
+  return s;
+}
+
+}  // namespace
+
+int runBench(const BenchOptions& options) {
+  const Scene scene = benchScene(options.particles);
+  nlohmann::ordered_json results = nlohmann::ordered_json::array();
+  std::printf("silt bench: WCSPH water block in a tank, %s precision\n", sizeof(Real) == 4 ? "float" : "double");
+  double baseline = 0;
+  for (int threads : options.threads) {
+    omp_set_num_threads(threads);
+    World world = buildWorld(scene);
+    for (int k = 0; k < options.warmupSteps; ++k) step(world, chooseTimeStep(world));
+    world.times = StageTimes{};
+    const std::uint64_t before = world.particleSteps;
+    const double start = omp_get_wtime();
+    for (int k = 0; k < options.steps; ++k) step(world, chooseTimeStep(world));
+    const double wall = omp_get_wtime() - start;
+    const double rate = double(world.particleSteps - before) / wall;
+    if (baseline == 0) baseline = rate;
+    const double neighbours = double(world.fluidNeighbours.totalPairs()) / double(world.particles.size()) - 1;
+    const StageTimes& t = world.times;
+    const double sum = t.total();
+    std::printf(
+        "threads %d: %zu particles, %.1f neighbours each, %d steps in %.3f s: %.3f M particle-steps/s "
+        "(%.2fx of the first)\n  per step: %.2f ms = neighbours %.1f%%, density+pressure %.1f%%, forces %.1f%%, "
+        "integration %.1f%%, emit/remove %.1f%%\n",
+        threads, world.particles.size(), neighbours, options.steps, wall, rate * 1e-6, rate / baseline,
+        1e3 * wall / options.steps, 100 * t.neighbours / sum, 100 * t.density / sum, 100 * t.forces / sum,
+        100 * t.integration / sum, 100 * t.emission / sum);
+    results.push_back({{"threads", threads},
+                       {"particles", world.particles.size()},
+                       {"neighboursPerParticle", neighbours},
+                       {"steps", options.steps},
+                       {"seconds", wall},
+                       {"particleStepsPerSecond", rate},
+                       {"stageSeconds",
+                        {{"neighbours", t.neighbours},
+                         {"density", t.density},
+                         {"forces", t.forces},
+                         {"integration", t.integration},
+                         {"emission", t.emission}}}});
+  }
+  if (!options.jsonFile.empty()) std::ofstream(options.jsonFile) << results.dump(2) << "\n";
+  return 0;
+}
+
+}  // namespace silt

@@ -1,0 +1,131 @@
+// silt: the command line. Wires scene -> world -> frames -> files; nothing
+// below app/ knows about terminals or flags.
+#include <omp.h>
+
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "silt/app/bench.h"
+#include "silt/app/progress.h"
+#include "silt/boundary/mesh.h"
+#include "silt/io/output_directory.h"
+#include "silt/scene/scene_parser.h"
+#include "silt/sim/run.h"
+#include "silt/sim/step.h"
+#include "silt/version.h"
+
+namespace {
+
+constexpr int kExitBadInput = 2;
+constexpr int kExitSimulationFailed = 3;
+
+struct RunOptions {
+  std::string sceneFile;
+  std::string outputDir;
+  int threads = 0;
+  std::vector<std::string> sets;
+  double endTime = -1;
+  bool quiet = false;
+};
+
+int runCommand(const RunOptions& o) {
+  using namespace silt;
+  if (o.threads > 0) omp_set_num_threads(o.threads);
+  const int threads = omp_get_max_threads();
+  std::vector<std::string> overrides = o.sets;
+  if (o.endTime >= 0) overrides.push_back("simulation.endTime=" + std::to_string(o.endTime));
+
+  // Everything that can reject the input happens before the first file is written.
+  World world;
+  try {
+    world = buildWorld(loadScene(o.sceneFile, overrides));
+  } catch (const SceneError& e) {
+    std::fprintf(stderr, "silt: error: %s\n", e.what());
+    return kExitBadInput;
+  } catch (const MeshError& e) {
+    std::fprintf(stderr, "silt: error: %s (mesh of scene %s)\n", e.what(), o.sceneFile.c_str());
+    return kExitBadInput;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "silt: error: %s: %s\n", o.sceneFile.c_str(), e.what());
+    return kExitBadInput;
+  }
+  const std::string dir =
+      o.outputDir.empty() ? "output/" + std::filesystem::path(o.sceneFile).stem().string() : o.outputDir;
+  const FrameSchedule schedule{world.scene.output.fps, world.scene.simulation.endTime};
+  if (!o.quiet)
+    std::fprintf(stderr, "silt %s: %s -> %s: %zu particles, %zu boundary samples, c = %.3g m/s, %d frames, %d threads\n",
+                 kVersion, o.sceneFile.c_str(), dir.c_str(), world.particles.size(), world.boundary.size(),
+                 double(world.params.speedOfSound), schedule.frameCount(), threads);
+  try {
+    OutputDirectory out(dir, world.scene.output.formats);
+    out.writeRunInfo(world, threads);
+    ProgressReporter progress(o.quiet);
+    const double start = omp_get_wtime();
+    runFrames(world, schedule, [&](const World& w, int frame) {
+      const double wall = omp_get_wtime() - start;
+      out.writeFrame(w, frame, wall);
+      progress.update({w.time, schedule.endTime, frame, schedule.frameCount(), (unsigned long long)w.steps,
+                       w.lastTimeStep, w.particles.size(), wall > 0 ? double(w.particleSteps) / wall : 0.0, wall});
+    });
+    progress.finish();
+    const double wall = omp_get_wtime() - start;
+    const StageTimes& t = world.times;
+    const double sum = t.total() > 0 ? t.total() : 1;
+    if (!o.quiet)
+      std::fprintf(stderr,
+                   "done: %llu steps in %s, %.2f M particle-steps/s; neighbours %.0f%%, density %.0f%%, forces %.0f%%, "
+                   "integration %.0f%%, emit/remove %.0f%%\n",
+                   (unsigned long long)world.steps, formatDuration(wall).c_str(),
+                   wall > 0 ? 1e-6 * double(world.particleSteps) / wall : 0.0, 100 * t.neighbours / sum,
+                   100 * t.density / sum, 100 * t.forces / sum, 100 * t.integration / sum, 100 * t.emission / sum);
+  } catch (const SimulationError& e) {
+    std::fprintf(stderr, "\nsilt: simulation failed: %s\n", e.what());
+    return kExitSimulationFailed;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "\nsilt: error: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"silt: water and sand in one SPH simulation (Lenaerts & Dutre 2009 and beyond).\n"
+               "Docs: docs/scene-format.md, docs/model.md. Exit codes: 0 ok, 2 bad input, 3 the physics failed."};
+  app.set_version_flag("--version", std::string("silt ") + silt::kVersion + " (" + silt::kGitRevision + ")");
+  app.require_subcommand(1);
+
+  RunOptions run;
+  CLI::App* runApp = app.add_subcommand("run", "Simulate a scene and write frames, stats.jsonl and run.json");
+  runApp->add_option("scene", run.sceneFile, "Scene file (JSON, see docs/scene-format.md)")->required();
+  runApp->add_option("-o,--output", run.outputDir, "Output folder (default: output/<scene name>)");
+  runApp->add_option("--threads", run.threads, "Worker threads (default: all cores)")->check(CLI::Range(1, 1024));
+  runApp->add_option("--set", run.sets,
+                     "Override a scene value, e.g. --set simulation.particleSpacing=0.01 --set bodies.0.velocity=[1,0,0]")
+      ->take_all();
+  runApp->add_option("--end", run.endTime, "Simulated end time in s (same as --set simulation.endTime=T)")
+      ->check(CLI::NonNegativeNumber);
+  runApp->add_flag("-q,--quiet", run.quiet, "No progress output");
+
+  silt::BenchOptions bench;
+  CLI::App* benchApp = app.add_subcommand("bench", "Measure WCSPH throughput (particle-steps per second) and the stage split");
+  benchApp->add_option("--particles", bench.particles, "Particles in the water block")->check(CLI::Range(1000, 50000000));
+  benchApp->add_option("--steps", bench.steps, "Timed steps")->check(CLI::Range(1, 100000));
+  benchApp->add_option("--warmup", bench.warmupSteps, "Untimed steps first")->check(CLI::Range(0, 100000));
+  benchApp->add_option("--threads", bench.threads, "Thread counts to measure, e.g. --threads 1 2")->take_all();
+  benchApp->add_option("--json", bench.jsonFile, "Also write the results to this JSON file");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? 0 : kExitBadInput;
+  }
+  if (*runApp) return runCommand(run);
+  if (*benchApp) return silt::runBench(bench);
+  return 0;
+}

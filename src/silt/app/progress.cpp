@@ -1,0 +1,40 @@
+#include "silt/app/progress.h"
+
+#include <unistd.h>
+
+#include <cmath>
+
+namespace silt {
+
+std::string formatDuration(double seconds) {
+  if (!std::isfinite(seconds) || seconds < 0) return "--:--";
+  const long s = long(seconds + 0.5);
+  char text[32];
+  if (s >= 3600) std::snprintf(text, sizeof text, "%ld:%02ld:%02ld", s / 3600, (s / 60) % 60, s % 60);
+  else std::snprintf(text, sizeof text, "%ld:%02ld", s / 60, s % 60);
+  return text;
+}
+
+ProgressReporter::ProgressReporter(bool quiet) : quiet_(quiet), terminal_(isatty(fileno(stderr)) != 0) {}
+
+void ProgressReporter::update(const ProgressSample& s) {
+  if (quiet_) return;
+  const double fraction = s.endTime > 0 ? s.simTime / s.endTime : 1.0;
+  const double eta = fraction > 0 ? s.wallSeconds * (1 - fraction) / fraction : NAN;
+  char line[256];
+  std::snprintf(line, sizeof line,
+                "t %.4f/%.4f s  frame %d/%d  steps %llu  dt %.2e s  particles %zu  %.2f M particle-steps/s  "
+                "elapsed %s  ETA %s",
+                s.simTime, s.endTime, s.frame, s.frameCount - 1, s.steps, s.dt, s.particles,
+                s.particleStepsPerSecond * 1e-6, formatDuration(s.wallSeconds).c_str(), formatDuration(eta).c_str());
+  if (terminal_) std::fprintf(stderr, "\r\033[K%s", line);
+  else std::fprintf(stderr, "%s\n", line);
+  std::fflush(stderr);
+  wrote_ = true;
+}
+
+void ProgressReporter::finish() {
+  if (terminal_ && wrote_ && !quiet_) std::fprintf(stderr, "\n");
+}
+
+}  // namespace silt

@@ -1,0 +1,25 @@
+#pragma once
+// Static boundary samples (Akinci et al. 2012) with their volumes and a
+// neighbour grid of their own.
+#include <vector>
+
+#include "silt/core/kernel.h"
+#include "silt/core/neighbour_grid.h"
+
+namespace silt {
+
+struct BoundaryParticles {
+  std::vector<Vec3> position;
+  std::vector<Real> volume;    // given (lattice walls) or 0, then V_b = 1 / sum_k W_bk (Akinci 2012 eq. 4)
+  std::vector<Real> friction;  // sigma_b of the boundary each sample belongs to
+  UniformGrid grid;
+
+  std::size_t size() const { return position.size(); }
+};
+
+// Builds the grid and computes the volumes not given (0) from the boundary
+// samples alone, Akinci 2012 eq. 4, the sample itself included.
+void finalizeBoundary(BoundaryParticles& boundary, const CubicSplineKernel& kernel, const Vec3& origin,
+                      const Vec3& extent);
+
+}  // namespace silt

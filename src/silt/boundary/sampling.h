@@ -1,0 +1,39 @@
+#pragma once
+// Surface sampling of boundary shapes into boundary particles (Akinci 2012:
+// one layer of samples; their volumes compensate irregular spacing).
+#include <string>
+#include <vector>
+
+#include "silt/boundary/mesh.h"
+#include "silt/core/types.h"
+
+namespace silt {
+
+struct VolumeSamples {
+  std::vector<Vec3d> points;
+  std::vector<double> volumes;
+};
+
+// A box container's walls as the continuation of the fluid lattice: two
+// layers of samples outside each closed face (edges and corners included),
+// each with its exact cell volume. Fluid at rest against them sees the same
+// density as in its interior (docs/model.md, "Boundaries").
+VolumeSamples sampleBoxContainer(const Vec3d& lo, const Vec3d& hi, double spacing,
+                                 const std::vector<std::string>& openFaces);
+
+// The faces of an axis-aligned box, except those named in openFaces
+// ("-x", "+x", "-y", "+y", "-z", "+z").
+std::vector<Vec3d> sampleBoxSurface(const Vec3d& lo, const Vec3d& hi, double spacing,
+                                    const std::vector<std::string>& openFaces);
+
+// A sphere's surface, on a Fibonacci spiral.
+std::vector<Vec3d> sampleSphereSurface(const Vec3d& center, double radius, double spacing);
+
+// The part of an infinite plane that lies inside the box [lo, hi].
+std::vector<Vec3d> samplePlane(const Vec3d& point, const Vec3d& normal, const Vec3d& lo, const Vec3d& hi,
+                               double spacing);
+
+// Every triangle on a barycentric lattice, duplicates (shared edges) merged.
+std::vector<Vec3d> sampleMeshSurface(const TriangleMesh& mesh, double spacing);
+
+}  // namespace silt

@@ -1,0 +1,57 @@
+#pragma once
+// Cubic spline (Monaghan M4) written with the support radius h_s, q = r / h_s.
+// physics.md sec. 1.1 [SRC: SPlisHSPlasH SPHKernels.h, CubicKernel].
+#include <cmath>
+
+#include "silt/core/types.h"
+
+namespace silt {
+
+class CubicSplineKernel {
+ public:
+  explicit CubicSplineKernel(Real supportRadius)
+      : supportRadius_(supportRadius),
+        invSupport_(Real(1) / supportRadius),
+        k_(Real(8.0 / (kPi * double(supportRadius) * supportRadius * supportRadius))),
+        l_(Real(48.0 / (kPi * double(supportRadius) * supportRadius * supportRadius))) {}
+
+  Real supportRadius() const { return supportRadius_; }
+
+  // W(r); zero for r >= h_s.
+  Real value(Real r) const {
+    const Real q = r * invSupport_;
+    if (q <= Real(0.5)) {
+      const Real q2 = q * q;
+      return k_ * (Real(6) * q2 * q - Real(6) * q2 + Real(1));
+    }
+    if (q <= Real(1)) {
+      const Real a = Real(1) - q;
+      return k_ * Real(2) * a * a * a;
+    }
+    return Real(0);
+  }
+
+  // dW/dr divided by r, so that grad W = derivativeOverR(r) * x_ij. Zero for
+  // r <= 1e-9 m (the gradient is undefined at coincident points).
+  Real derivativeOverR(Real r) const {
+    const Real q = r * invSupport_;
+    if (q > Real(1) || r <= Real(1e-9)) return Real(0);
+    const Real scale = l_ / (r * supportRadius_);
+    if (q <= Real(0.5)) return scale * q * (Real(3) * q - Real(2));
+    const Real a = Real(1) - q;
+    return -scale * a * a;
+  }
+
+  // grad_i W(x_i - x_j) for xij = x_i - x_j with |xij| = r.
+  Vec3 gradient(const Vec3& xij, Real r) const { return derivativeOverR(r) * xij; }
+
+  Real valueAtZero() const { return k_; }
+
+ private:
+  Real supportRadius_;
+  Real invSupport_;
+  Real k_;
+  Real l_;
+};
+
+}  // namespace silt

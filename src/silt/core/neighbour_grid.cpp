@@ -1,0 +1,113 @@
+#include "silt/core/neighbour_grid.h"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace silt {
+
+void UniformGrid::build(const std::vector<Vec3>& points, const Vec3& origin, const Vec3& extent,
+                        Real cellSize) {
+  origin_ = origin;
+  cellSize_ = cellSize;
+  invCellSize_ = Real(1) / cellSize;
+  std::size_t cells = 1;
+  for (int a = 0; a < 3; ++a) {
+    dims_[a] = std::max(1, int(std::ceil(extent[a] / cellSize)));
+    cells *= std::size_t(dims_[a]);
+  }
+  if (cells > (std::size_t(1) << 28))
+    throw std::runtime_error("neighbour grid: the domain holds " + std::to_string(cells) +
+                             " cells of size " + std::to_string(cellSize) +
+                             " m; shrink the domain or coarsen particleSpacing");
+  const std::size_t n = points.size();
+  cellOfPoint_.resize(n);
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec3& x = points[i];
+    const std::size_t c = (std::size_t(cellCoordinate(x[2], 2)) * dims_[1] + cellCoordinate(x[1], 1)) * dims_[0] +
+                          cellCoordinate(x[0], 0);
+    cellOfPoint_[i] = std::uint32_t(c);
+  }
+  // Counting sort; serial because it is a few ms and keeps the order fixed.
+  cellStart_.assign(cells + 1, 0);
+  for (std::size_t i = 0; i < n; ++i) ++cellStart_[cellOfPoint_[i] + 1];
+  for (std::size_t c = 0; c < cells; ++c) cellStart_[c + 1] += cellStart_[c];
+  sortedIndex_.resize(n);
+  std::vector<std::uint32_t> fill(cellStart_.begin(), cellStart_.end() - 1);
+  for (std::size_t i = 0; i < n; ++i) sortedIndex_[fill[cellOfPoint_[i]]++] = std::uint32_t(i);
+}
+
+void findNeighbours(const UniformGrid& grid, const std::vector<Vec3>& sources,
+                    const std::vector<Vec3>& queries, Real radius, NeighbourLists& lists) {
+  const std::size_t n = queries.size();
+  const Real radius2 = radius * radius;
+  lists.offset.assign(n + 1, 0);
+  const int maxThreads = omp_get_max_threads();
+  if (int(lists.threadBuffers.size()) < maxThreads) lists.threadBuffers.resize(maxThreads);
+  std::vector<std::size_t> chunkBegin(maxThreads + 1, n);
+  int usedThreads = 1;
+#pragma omp parallel
+  {
+    const int t = omp_get_thread_num(), nt = omp_get_num_threads();
+#pragma omp single
+    usedThreads = nt;
+    const std::size_t begin = n * std::size_t(t) / nt, end = n * std::size_t(t + 1) / nt;
+    chunkBegin[t] = begin;
+    auto& buffer = lists.threadBuffers[t];
+    buffer.clear();
+    for (std::size_t i = begin; i < end; ++i) {
+      const Vec3 xi = queries[i];
+      const std::size_t before = buffer.size();
+      grid.forEachCandidate(xi, [&](std::uint32_t j) {
+        if ((xi - sources[j]).squaredNorm() < radius2) buffer.push_back(j);
+      });
+      lists.offset[i + 1] = std::uint32_t(buffer.size() - before);
+    }
+  }
+  for (std::size_t i = 0; i < n; ++i) lists.offset[i + 1] += lists.offset[i];
+  lists.index.resize(lists.offset[n]);
+#pragma omp parallel num_threads(usedThreads)
+  {
+    const int t = omp_get_thread_num();
+    if (t < usedThreads) {
+      const auto& buffer = lists.threadBuffers[t];
+      std::copy(buffer.begin(), buffer.end(), lists.index.begin() + lists.offset[chunkBegin[t]]);
+    }
+  }
+}
+
+namespace {
+std::uint64_t spreadBits(std::uint64_t v) {
+  v &= 0x1fffff;
+  v = (v | v << 32) & 0x1f00000000ffffULL;
+  v = (v | v << 16) & 0x1f0000ff0000ffULL;
+  v = (v | v << 8) & 0x100f00f00f00f00fULL;
+  v = (v | v << 4) & 0x10c30c30c30c30c3ULL;
+  v = (v | v << 2) & 0x1249249249249249ULL;
+  return v;
+}
+}  // namespace
+
+std::vector<std::size_t> mortonOrder(const std::vector<Vec3>& points, const Vec3& origin, Real cellSize) {
+  const std::size_t n = points.size();
+  std::vector<std::pair<std::uint64_t, std::size_t>> keys(n);
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
+    std::uint64_t code = 0;
+    for (int a = 0; a < 3; ++a) {
+      const double c = std::floor((points[i][a] - origin[a]) / cellSize);
+      code |= spreadBits(std::uint64_t(std::clamp(c, 0.0, double(0x1fffff)))) << a;
+    }
+    keys[i] = {code, i};
+  }
+  std::sort(keys.begin(), keys.end());
+  std::vector<std::size_t> order(n);
+  for (std::size_t k = 0; k < n; ++k) order[k] = keys[k].second;
+  return order;
+}
+
+}  // namespace silt

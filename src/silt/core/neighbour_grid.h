@@ -1,0 +1,72 @@
+#pragma once
+// Uniform grid with cell size = kernel support radius, built by a counting
+// sort, and compressed neighbour lists shared by every stage of a step.
+#include <cstdint>
+#include <vector>
+
+#include "silt/core/types.h"
+
+namespace silt {
+
+class UniformGrid {
+ public:
+  // Sorts the points into cells of a box [origin, origin + dims * cellSize).
+  // Points outside are clamped into the border cells (the domain removes them).
+  void build(const std::vector<Vec3>& points, const Vec3& origin, const Vec3& extent, Real cellSize);
+
+  // Calls f(j) for every point j in the 27 cells around x (a superset of the
+  // points within cellSize of x), in a fixed order.
+  template <typename F>
+  void forEachCandidate(const Vec3& x, F&& f) const {
+    const int cx = cellCoordinate(x[0], 0), cy = cellCoordinate(x[1], 1), cz = cellCoordinate(x[2], 2);
+    const int z0 = cz > 0 ? cz - 1 : 0, z1 = cz + 1 < dims_[2] ? cz + 1 : dims_[2] - 1;
+    const int y0 = cy > 0 ? cy - 1 : 0, y1 = cy + 1 < dims_[1] ? cy + 1 : dims_[1] - 1;
+    const int x0 = cx > 0 ? cx - 1 : 0, x1 = cx + 1 < dims_[0] ? cx + 1 : dims_[0] - 1;
+    for (int z = z0; z <= z1; ++z)
+      for (int y = y0; y <= y1; ++y) {
+        const std::size_t row = (std::size_t(z) * dims_[1] + y) * dims_[0];
+        const std::uint32_t begin = cellStart_[row + x0], end = cellStart_[row + x1 + 1];
+        for (std::uint32_t k = begin; k < end; ++k) f(sortedIndex_[k]);
+      }
+  }
+
+  std::size_t cellCount() const { return cellStart_.empty() ? 0 : cellStart_.size() - 1; }
+  Real cellSize() const { return cellSize_; }
+
+  int cellCoordinate(Real value, int axis) const {
+    int c = int((value - origin_[axis]) * invCellSize_);
+    return c < 0 ? 0 : (c >= dims_[axis] ? dims_[axis] - 1 : c);
+  }
+
+ private:
+  Vec3 origin_ = Vec3::Zero();
+  Real cellSize_ = 1, invCellSize_ = 1;
+  int dims_[3] = {1, 1, 1};
+  std::vector<std::uint32_t> cellStart_;   // size cells + 1
+  std::vector<std::uint32_t> sortedIndex_;  // point indices sorted by cell
+  std::vector<std::uint32_t> cellOfPoint_;
+};
+
+// Neighbour lists in compressed-row form: the neighbours of query i are
+// index[offset[i] .. offset[i+1]), in the grid's fixed order.
+struct NeighbourLists {
+  std::vector<std::uint32_t> offset;
+  std::vector<std::uint32_t> index;
+  std::vector<std::vector<std::uint32_t>> threadBuffers;  // reused between steps
+
+  std::uint32_t begin(std::size_t i) const { return offset[i]; }
+  std::uint32_t end(std::size_t i) const { return offset[i + 1]; }
+  std::size_t totalPairs() const { return index.size(); }
+};
+
+// For each query point, the source points within radius (a point itself
+// included when queries and sources are the same). Parallel over queries;
+// the result does not depend on the thread count.
+void findNeighbours(const UniformGrid& grid, const std::vector<Vec3>& sources,
+                    const std::vector<Vec3>& queries, Real radius, NeighbourLists& lists);
+
+// A permutation that orders points along a Morton (Z-order) curve of grid
+// cells, for cache locality; ties keep the current order.
+std::vector<std::size_t> mortonOrder(const std::vector<Vec3>& points, const Vec3& origin, Real cellSize);
+
+}  // namespace silt

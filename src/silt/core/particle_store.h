@@ -1,0 +1,68 @@
+#pragma once
+// The particle store: one row per particle of any phase, structure of arrays,
+// stable ids that survive reordering and removal (architecture.md).
+#include <algorithm>
+#include <cstddef>
+#include <vector>
+
+#include "silt/core/types.h"
+
+namespace silt {
+
+struct ParticleStore {
+  std::vector<Vec3> position;
+  std::vector<Vec3> velocity;
+  std::vector<Vec3> acceleration;
+  std::vector<Real> mass;
+  std::vector<Real> density;
+  std::vector<Real> pressure;
+  std::vector<MaterialIndex> material;
+  std::vector<ParticleId> id;
+
+  ParticleId nextId = 0;
+
+  std::size_t size() const { return position.size(); }
+
+  // Calls f(column) for every column, so that append, removal and reordering
+  // never forget one. A stage that adds a column adds it here.
+  template <typename F>
+  void forEachColumn(F&& f) {
+    f(position); f(velocity); f(acceleration); f(mass);
+    f(density); f(pressure); f(material); f(id);
+  }
+
+  // Appends one particle with a fresh stable id; derived columns start at zero.
+  ParticleId add(const Vec3& x, const Vec3& v, Real m, MaterialIndex mat) {
+    position.push_back(x);
+    velocity.push_back(v);
+    acceleration.push_back(Vec3::Zero());
+    mass.push_back(m);
+    density.push_back(Real(0));
+    pressure.push_back(Real(0));
+    material.push_back(mat);
+    id.push_back(nextId);
+    return nextId++;
+  }
+
+  // Removes the rows whose flag is set, keeping the order of the others.
+  void removeFlagged(const std::vector<char>& flagged) {
+    forEachColumn([&](auto& column) {
+      std::size_t write = 0;
+      for (std::size_t read = 0; read < column.size(); ++read)
+        if (!flagged[read]) column[write++] = column[read];
+      column.resize(write);
+    });
+  }
+
+  // Reorders rows so that new row k is old row order[k].
+  void permute(const std::vector<std::size_t>& order) {
+    forEachColumn([&](auto& column) {
+      using Column = std::decay_t<decltype(column)>;
+      Column reordered(column.size());
+      for (std::size_t k = 0; k < order.size(); ++k) reordered[k] = column[order[k]];
+      column.swap(reordered);
+    });
+  }
+};
+
+}  // namespace silt

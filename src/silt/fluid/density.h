@@ -1,0 +1,17 @@
+#pragma once
+#include <vector>
+
+#include "silt/boundary/boundary_particles.h"
+#include "silt/core/material.h"
+#include "silt/core/particle_store.h"
+
+namespace silt {
+
+// Number-density form rho_i = m_i sum_j W_ij (physics.md decision 3,
+// Solenthaler & Pajarola 2008), plus the boundary term
+// rho_0,i sum_b V_b W_ib (Akinci 2012 eq. 5). Writes particles.density.
+void computeDensity(ParticleStore& particles, const NeighbourLists& neighbours, const BoundaryParticles& boundary,
+                    const NeighbourLists& boundaryNeighbours, const CubicSplineKernel& kernel,
+                    const std::vector<MaterialParams>& materials);
+
+}  // namespace silt

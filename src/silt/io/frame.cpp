@@ -1,0 +1,141 @@
+#include "silt/io/frame.h"
+
+#include <algorithm>
+#include <cstring>
+#include <numeric>
+#include <sstream>
+
+namespace silt {
+
+Frame collectFrame(const World& world, int index) {
+  const ParticleStore& ps = world.particles;
+  const std::size_t n = ps.size();
+  std::vector<std::size_t> order(n);
+  std::iota(order.begin(), order.end(), 0);
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return ps.id[a] < ps.id[b]; });
+
+  Frame f;
+  f.time = world.time;
+  f.index = index;
+  f.count = n;
+  f.position.resize(3 * n);
+  FrameAttribute velocity{"velocity", 3, FrameAttribute::Type::Float32, std::vector<float>(3 * n), {}};
+  FrameAttribute id{"id", 1, FrameAttribute::Type::Int32, {}, std::vector<std::int32_t>(n)};
+  FrameAttribute material{"material", 1, FrameAttribute::Type::Int32, {}, std::vector<std::int32_t>(n)};
+  FrameAttribute density{"density", 1, FrameAttribute::Type::Float32, std::vector<float>(n), {}};
+  FrameAttribute pressure{"pressure", 1, FrameAttribute::Type::Float32, std::vector<float>(n), {}};
+  for (std::size_t k = 0; k < n; ++k) {
+    const std::size_t i = order[k];
+    for (int a = 0; a < 3; ++a) {
+      f.position[3 * k + a] = float(ps.position[i][a]);
+      velocity.floats[3 * k + a] = float(ps.velocity[i][a]);
+    }
+    id.ints[k] = std::int32_t(ps.id[i]);
+    material.ints[k] = std::int32_t(ps.material[i]);
+    density.floats[k] = float(ps.density[i]);
+    pressure.floats[k] = float(ps.pressure[i]);
+  }
+  f.attributes = {std::move(velocity), std::move(id), std::move(material), std::move(density), std::move(pressure)};
+  return f;
+}
+
+namespace {
+template <typename T>
+void appendRaw(std::string& out, const T& value) {
+  char bytes[sizeof(T)];
+  std::memcpy(bytes, &value, sizeof(T));  // x86 and ARM are little-endian
+  out.append(bytes, sizeof(T));
+}
+}  // namespace
+
+std::string encodePly(const Frame& f) {
+  std::ostringstream header;
+  header << "ply\nformat binary_little_endian 1.0\ncomment silt frame " << f.index << " time " << f.time
+         << "\nelement vertex " << f.count << "\nproperty float x\nproperty float y\nproperty float z\n";
+  for (const auto& a : f.attributes) {
+    const char* type = a.type == FrameAttribute::Type::Float32 ? "float" : "int";
+    if (a.name == "velocity")
+      header << "property float vx\nproperty float vy\nproperty float vz\n";
+    else if (a.components == 1)
+      header << "property " << type << " " << a.name << "\n";
+    else
+      for (int c = 0; c < a.components; ++c) header << "property " << type << " " << a.name << "_" << c << "\n";
+  }
+  header << "end_header\n";
+  std::string out = header.str();
+  std::size_t rowBytes = 12;
+  for (const auto& a : f.attributes) rowBytes += 4 * a.components;
+  out.reserve(out.size() + rowBytes * f.count);
+  for (std::size_t k = 0; k < f.count; ++k) {
+    for (int c = 0; c < 3; ++c) appendRaw(out, f.position[3 * k + c]);
+    for (const auto& a : f.attributes)
+      for (int c = 0; c < a.components; ++c) {
+        if (a.type == FrameAttribute::Type::Float32) appendRaw(out, a.floats[a.components * k + c]);
+        else appendRaw(out, a.ints[a.components * k + c]);
+      }
+  }
+  return out;
+}
+
+std::string encodeVtu(const Frame& f) {
+  // Appended blocks: each is a UInt64 byte count, then the raw values.
+  std::string data;
+  std::vector<std::uint64_t> offsets;
+  auto block = [&](const void* values, std::uint64_t bytes) {
+    offsets.push_back(data.size());
+    appendRaw(data, bytes);
+    data.append(static_cast<const char*>(values), bytes);
+  };
+  const std::uint64_t n = f.count;
+  block(f.position.data(), 12 * n);
+  for (const auto& a : f.attributes)
+    block(a.type == FrameAttribute::Type::Float32 ? static_cast<const void*>(a.floats.data())
+                                                  : static_cast<const void*>(a.ints.data()),
+          4 * n * a.components);
+  std::vector<std::int64_t> connectivity(n), cellOffsets(n);
+  std::vector<std::uint8_t> types(n, 1);  // VTK_VERTEX
+  for (std::uint64_t k = 0; k < n; ++k) {
+    connectivity[k] = std::int64_t(k);
+    cellOffsets[k] = std::int64_t(k + 1);
+  }
+  block(connectivity.data(), 8 * n);
+  block(cellOffsets.data(), 8 * n);
+  block(types.data(), n);
+
+  std::ostringstream x;
+  std::size_t b = 0;
+  x << "<?xml version=\"1.0\"?>\n<!-- silt frame " << f.index << " time " << f.time << " -->\n"
+    << "<VTKFile type=\"UnstructuredGrid\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt64\">\n"
+    << "  <UnstructuredGrid>\n    <FieldData>\n      <DataArray type=\"Float64\" Name=\"TimeValue\" "
+       "NumberOfTuples=\"1\" format=\"ascii\">"
+    << f.time << "</DataArray>\n    </FieldData>\n"
+    << "    <Piece NumberOfPoints=\"" << n << "\" NumberOfCells=\"" << n << "\">\n"
+    << "      <Points>\n        <DataArray type=\"Float32\" NumberOfComponents=\"3\" format=\"appended\" offset=\""
+    << offsets[b++] << "\"/>\n      </Points>\n      <PointData>\n";
+  for (const auto& a : f.attributes)
+    x << "        <DataArray type=\"" << (a.type == FrameAttribute::Type::Float32 ? "Float32" : "Int32")
+      << "\" Name=\"" << a.name << "\" NumberOfComponents=\"" << a.components << "\" format=\"appended\" offset=\""
+      << offsets[b++] << "\"/>\n";
+  x << "      </PointData>\n      <Cells>\n"
+    << "        <DataArray type=\"Int64\" Name=\"connectivity\" format=\"appended\" offset=\"" << offsets[b]
+    << "\"/>\n        <DataArray type=\"Int64\" Name=\"offsets\" format=\"appended\" offset=\"" << offsets[b + 1]
+    << "\"/>\n        <DataArray type=\"UInt8\" Name=\"types\" format=\"appended\" offset=\"" << offsets[b + 2]
+    << "\"/>\n      </Cells>\n    </Piece>\n  </UnstructuredGrid>\n  <AppendedData encoding=\"raw\">\n   _";
+  std::string out = x.str();
+  out += data;
+  out += "\n  </AppendedData>\n</VTKFile>\n";
+  return out;
+}
+
+std::string encodePvd(const std::vector<std::pair<double, std::string>>& frames) {
+  std::ostringstream x;
+  x.precision(17);
+  x << "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\" byte_order=\"LittleEndian\">\n"
+    << "  <Collection>\n";
+  for (const auto& [time, file] : frames)
+    x << "    <DataSet timestep=\"" << time << "\" group=\"\" part=\"0\" file=\"" << file << "\"/>\n";
+  x << "  </Collection>\n</VTKFile>\n";
+  return x.str();
+}
+
+}  // namespace silt

@@ -1,0 +1,39 @@
+#pragma once
+// A frame: the particle columns a writer puts in a file, in stable-id order
+// so that frames compare bitwise across thread counts and reorderings.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "silt/sim/world.h"
+
+namespace silt {
+
+struct FrameAttribute {
+  enum class Type { Float32, Int32 };
+  std::string name;
+  int components = 1;
+  Type type = Type::Float32;
+  std::vector<float> floats;          // components values per particle
+  std::vector<std::int32_t> ints;
+};
+
+struct Frame {
+  double time = 0;
+  int index = 0;
+  std::size_t count = 0;
+  std::vector<float> position;  // x y z per particle
+  std::vector<FrameAttribute> attributes;  // velocity, id, material, density, pressure, ...
+};
+
+// Gathers every written column from the world. New stages add their columns here.
+Frame collectFrame(const World& world, int index);
+
+// Binary little-endian PLY point cloud: x y z vx vy vz id material density pressure ...
+std::string encodePly(const Frame& frame);
+// VTK XML UnstructuredGrid (.vtu), raw appended binary, one vertex cell per particle.
+std::string encodeVtu(const Frame& frame);
+// A ParaView collection (.pvd) listing the vtu frames with their times.
+std::string encodePvd(const std::vector<std::pair<double, std::string>>& frames);
+
+}  // namespace silt

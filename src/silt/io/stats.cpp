@@ -1,0 +1,49 @@
+#include "silt/io/stats.h"
+
+namespace silt {
+
+nlohmann::ordered_json frameStats(const World& world, int frame, double wallSeconds) {
+  const ParticleStore& ps = world.particles;
+  const std::size_t materialCount = world.materials.size();
+  std::vector<std::uint64_t> count(materialCount, 0);
+  std::vector<double> mass(materialCount, 0);
+  double kinetic = 0, errorSum = 0, errorMax = 0;
+  // Serial, in storage order: the same sums for any thread count.
+  for (std::size_t i = 0; i < ps.size(); ++i) {
+    const MaterialIndex m = ps.material[i];
+    ++count[m];
+    mass[m] += ps.mass[i];
+    kinetic += 0.5 * double(ps.mass[i]) * double(ps.velocity[i].squaredNorm());
+    const double error = std::max(0.0, double(ps.density[i]) / world.materials[m].restDensity - 1);
+    errorSum += error;
+    errorMax = std::max(errorMax, error);
+  }
+  nlohmann::ordered_json j;
+  j["time"] = world.time;
+  j["frame"] = frame;
+  j["steps"] = world.steps;
+  j["dt"] = world.lastTimeStep;
+  j["wall"] = wallSeconds;
+  j["particles"] = ps.size();
+  nlohmann::ordered_json materials = nlohmann::ordered_json::object();
+  std::uint64_t removed = 0;
+  for (std::size_t m = 0; m < materialCount; ++m) {
+    materials[world.scene.materials[m].name] = {
+        {"count", count[m]},
+        {"mass", mass[m]},
+        {"initialMass", world.ledger.initialMass[m]},
+        {"emittedCount", world.ledger.emittedCount[m]},
+        {"emittedMass", world.ledger.emittedMass[m]},
+        {"removedCount", world.ledger.removedCount[m]},
+        {"removedMass", world.ledger.removedMass[m]}};
+    removed += world.ledger.removedCount[m];
+  }
+  j["materials"] = materials;
+  j["densityErrorMean"] = ps.size() ? errorSum / double(ps.size()) : 0.0;
+  j["densityErrorMax"] = errorMax;
+  j["kineticEnergy"] = kinetic;
+  j["removed"] = removed;
+  return j;
+}
+
+}  // namespace silt

@@ -1,0 +1,102 @@
+#pragma once
+// A scene as plain data in SI units, defaults resolved. Parsed and validated
+// by parseScene (scene_parser.h); written back as run.json by sceneToJson.
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "silt/core/types.h"
+
+namespace silt {
+
+using OrderedJson = nlohmann::ordered_json;
+
+struct MaterialSpec {
+  std::string name;
+  std::string type = "fluid";
+  double density = 1000;    // rest density, kg/m^3
+  double viscosity = 1e-6;  // kinematic viscosity, m^2/s
+};
+
+// Scale, then rotate (degrees about x, then y, then z), then translate.
+struct Transform {
+  Vec3d scale{1, 1, 1};
+  Vec3d rotateDegrees{0, 0, 0};
+  Vec3d translate{0, 0, 0};
+  Vec3d apply(const Vec3d& p) const;
+};
+
+struct ShapeSpec {
+  enum class Kind { Box, Sphere, Mesh, Plane };
+  Kind kind = Kind::Box;
+  Vec3d min{0, 0, 0}, max{0, 0, 0};      // box
+  Vec3d center{0, 0, 0};                 // sphere
+  double radius = 0;                     // sphere
+  std::string meshFile;                  // mesh, as written in the scene
+  std::string meshPath;                  // mesh, resolved path that exists
+  Transform transform;                   // mesh
+  Vec3d point{0, 0, 0}, normal{0, 1, 0}; // plane
+};
+
+struct BodySpec {
+  MaterialIndex material = 0;
+  ShapeSpec shape;
+  Vec3d velocity{0, 0, 0};
+};
+
+struct EmitterSpec {
+  enum class Kind { Jet, Rain };
+  Kind kind = Kind::Jet;
+  MaterialIndex material = 0;
+  double start = 0, end = 1e30;
+  // jet
+  Vec3d center{0, 0, 0}, direction{0, -1, 0};
+  double radius = 0.01, speed = 1;
+  // rain
+  Vec3d boxMin{0, 0, 0}, boxMax{0, 0, 0};
+  double rate = 100;        // drops per second
+  double dropRadius = 0.003;
+  Vec3d dropVelocity{0, 0, 0};
+};
+
+struct BoundarySpec {
+  ShapeSpec shape;
+  std::vector<std::string> openFaces;  // box faces left open: -x +x -y +y -z +z ("top" = +y)
+  double friction = 0;                 // Akinci boundary viscosity coefficient sigma_b
+};
+
+struct SimulationSpec {
+  double particleSpacing = 0.01;
+  double endTime = 1;
+  Vec3d gravity{0, -9.81, 0};
+  double maxTimeStep = 1e-3;
+  double minTimeStep = 1e-8;
+  double cfl = 0.4;
+  double speedOfSound = 0;   // 0: derived from expectedMaxSpeed
+  double expectedMaxSpeed = 0;  // 0: estimated from the scene (sqrt(2 g H), emitter speeds)
+  double xsph = 0;
+  double artificialViscosity = 0.02;  // alpha (BT07); damps acoustic noise of WCSPH
+  int seed = 1;
+  int reorderEvery = 10;
+};
+
+struct OutputSpec {
+  double fps = 30;
+  std::vector<std::string> formats{"vtu", "ply"};
+};
+
+struct Scene {
+  std::string file;  // the scene file as given, for messages
+  SimulationSpec simulation;
+  Vec3d domainMin{-1, -1, -1}, domainMax{1, 1, 1};
+  std::vector<MaterialSpec> materials;
+  std::vector<BodySpec> bodies;
+  std::vector<EmitterSpec> emitters;
+  std::vector<BoundarySpec> boundaries;
+  OutputSpec output;
+};
+
+// The scene with every default filled in, as run.json records it.
+OrderedJson sceneToJson(const Scene& scene);
+
+}  // namespace silt

@@ -1,0 +1,409 @@
+#include "silt/scene/scene_parser.h"
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+namespace silt {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string describe(const OrderedJson& value) {
+  std::string text = value.dump();
+  if (text.size() > 60) text = text.substr(0, 57) + "...";
+  return text;
+}
+
+[[noreturn]] void fail(const std::string& file, const std::string& path, const std::string& found,
+                       const std::string& expected) {
+  throw SceneError(file + ": " + (path.empty() ? "(top level)" : path) + ": found " + found + "; expected " +
+                   expected);
+}
+
+// One JSON object being read: remembers which keys were asked for, so that
+// any other key is reported as unknown, with the list of allowed ones.
+class ObjectReader {
+ public:
+  ObjectReader(const OrderedJson& node, std::string path, const std::string& file)
+      : node_(node), path_(std::move(path)), file_(file) {
+    if (!node_.is_object()) fail(file_, path_, describe(node_), "a JSON object { ... }");
+  }
+
+  std::string pathOf(const std::string& key) const { return path_.empty() ? key : path_ + "." + key; }
+  const std::string& file() const { return file_; }
+  const std::string& path() const { return path_; }
+
+  bool has(const std::string& key) {
+    known_.insert(key);
+    return node_.contains(key);
+  }
+  const OrderedJson& raw(const std::string& key) {
+    known_.insert(key);
+    return node_.at(key);
+  }
+
+  double number(const std::string& key, double fallback, double lo, double hi, const char* range) {
+    if (!has(key)) return fallback;
+    return checkedNumber(raw(key), pathOf(key), lo, hi, range);
+  }
+  double requiredNumber(const std::string& key, double lo, double hi, const char* range) {
+    if (!has(key)) fail(file_, pathOf(key), "nothing", std::string("a number ") + range);
+    return checkedNumber(raw(key), pathOf(key), lo, hi, range);
+  }
+  double checkedNumber(const OrderedJson& v, const std::string& path, double lo, double hi, const char* range) {
+    if (!v.is_number()) fail(file_, path, describe(v), std::string("a number ") + range);
+    const double x = v.get<double>();
+    if (!std::isfinite(x) || x < lo || x > hi) fail(file_, path, describe(v), std::string("a number ") + range);
+    return x;
+  }
+  int integer(const std::string& key, int fallback, int lo, int hi, const char* range) {
+    if (!has(key)) return fallback;
+    const OrderedJson& v = raw(key);
+    if (!v.is_number_integer() || v.get<long long>() < lo || v.get<long long>() > hi)
+      fail(file_, pathOf(key), describe(v), std::string("an integer ") + range);
+    return v.get<int>();
+  }
+  bool boolean(const std::string& key, bool fallback) {
+    if (!has(key)) return fallback;
+    const OrderedJson& v = raw(key);
+    if (!v.is_boolean()) fail(file_, pathOf(key), describe(v), "true or false");
+    return v.get<bool>();
+  }
+  std::string string(const std::string& key, const std::string& fallback, const std::vector<std::string>& allowed) {
+    if (!has(key)) return fallback;
+    return checkedString(raw(key), pathOf(key), allowed);
+  }
+  std::string checkedString(const OrderedJson& v, const std::string& path, const std::vector<std::string>& allowed) {
+    std::string list;
+    for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + ("\"" + a + "\"");
+    const std::string expected = allowed.empty() ? "a string" : "one of " + list;
+    if (!v.is_string()) fail(file_, path, describe(v), expected);
+    const std::string s = v.get<std::string>();
+    if (!allowed.empty() && std::find(allowed.begin(), allowed.end(), s) == allowed.end())
+      fail(file_, path, describe(v), expected);
+    return s;
+  }
+  Vec3d vec3(const std::string& key, const Vec3d& fallback, bool required = false) {
+    if (!has(key)) {
+      if (required) fail(file_, pathOf(key), "nothing", "an array of 3 numbers [x, y, z]");
+      return fallback;
+    }
+    const OrderedJson& v = raw(key);
+    if (!v.is_array() || v.size() != 3 || !v[0].is_number() || !v[1].is_number() || !v[2].is_number())
+      fail(file_, pathOf(key), describe(v), "an array of 3 numbers [x, y, z]");
+    Vec3d out(v[0].get<double>(), v[1].get<double>(), v[2].get<double>());
+    if (!out.allFinite()) fail(file_, pathOf(key), describe(v), "finite numbers");
+    return out;
+  }
+  ObjectReader object(const std::string& key) { return ObjectReader(raw(key), pathOf(key), file_); }
+
+  // Reports the first key that nobody asked for.
+  void rejectUnknownKeys() const {
+    for (auto it = node_.begin(); it != node_.end(); ++it) {
+      if (known_.count(it.key())) continue;
+      std::string list;
+      for (const auto& k : known_) list += (list.empty() ? "" : ", ") + k;
+      fail(file_, pathOf(it.key()), "an unknown key \"" + it.key() + "\"", "one of the keys: " + list);
+    }
+  }
+
+ private:
+  const OrderedJson& node_;
+  std::string path_;
+  const std::string& file_;
+  std::set<std::string> known_;
+};
+
+constexpr double kHuge = 1e30;
+
+std::string resolveMeshPath(const std::string& sceneFile, const std::string& meshFile, const std::string& path) {
+  const fs::path given(meshFile);
+  std::vector<fs::path> tried;
+  if (given.is_absolute()) {
+    tried.push_back(given);
+  } else {
+    tried.push_back(fs::path(sceneFile).parent_path() / given);
+    tried.push_back(fs::current_path() / given);
+  }
+  for (const auto& p : tried)
+    if (fs::is_regular_file(p)) return fs::absolute(p).lexically_normal().string();
+  std::string list;
+  for (const auto& p : tried) list += (list.empty() ? "" : " or ") + p.lexically_normal().string();
+  fail(sceneFile, path, "\"" + meshFile + "\", which does not exist",
+       "an existing .obj or .ply file (looked for " + list + ")");
+}
+
+Transform readTransform(ObjectReader& r) {
+  Transform t;
+  if (r.has("scale")) {
+    const OrderedJson& s = r.raw("scale");
+    if (s.is_number()) {
+      const double k = r.checkedNumber(s, r.pathOf("scale"), 1e-12, kHuge, "> 0");
+      t.scale = Vec3d(k, k, k);
+    } else {
+      t.scale = r.vec3("scale", t.scale);
+      if ((t.scale.array() <= 0).any()) fail(r.file(), r.pathOf("scale"), describe(s), "positive scale factors");
+    }
+  }
+  t.rotateDegrees = r.vec3("rotate", t.rotateDegrees);
+  t.translate = r.vec3("translate", t.translate);
+  return t;
+}
+
+void readBox(ObjectReader& parent, const std::string& key, Vec3d& lo, Vec3d& hi) {
+  ObjectReader box = parent.object(key);
+  lo = box.vec3("min", lo, true);
+  hi = box.vec3("max", hi, true);
+  if ((hi.array() <= lo.array()).any())
+    fail(box.file(), box.pathOf("max"), describe(parent.raw(key)["max"]), "max > min on every axis");
+  box.rejectUnknownKeys();
+}
+
+// A shape is given by exactly one of the keys "box", "sphere", "mesh" (and "plane" where allowed).
+ShapeSpec readShape(ObjectReader& r, bool allowPlane) {
+  ShapeSpec shape;
+  std::vector<std::string> present;
+  for (const char* k : {"box", "sphere", "mesh", "plane"})
+    if (r.has(k) && (allowPlane || std::string(k) != "plane")) present.push_back(k);
+  const std::string choices = allowPlane ? "exactly one of \"box\", \"sphere\", \"mesh\", \"plane\""
+                                         : "exactly one of \"box\", \"sphere\", \"mesh\"";
+  if (present.size() != 1)
+    fail(r.file(), r.path(), present.empty() ? "no shape" : std::to_string(present.size()) + " shapes", choices);
+  const std::string& kind = present[0];
+  if (kind == "box") {
+    shape.kind = ShapeSpec::Kind::Box;
+    readBox(r, "box", shape.min, shape.max);
+  } else if (kind == "sphere") {
+    shape.kind = ShapeSpec::Kind::Sphere;
+    ObjectReader s = r.object("sphere");
+    shape.center = s.vec3("center", shape.center, true);
+    shape.radius = s.requiredNumber("radius", 1e-9, kHuge, "> 0 (m)");
+    s.rejectUnknownKeys();
+  } else if (kind == "plane") {
+    shape.kind = ShapeSpec::Kind::Plane;
+    ObjectReader p = r.object("plane");
+    shape.point = p.vec3("point", shape.point, true);
+    shape.normal = p.vec3("normal", shape.normal, true);
+    if (shape.normal.norm() < 1e-12) fail(p.file(), p.pathOf("normal"), "a zero vector", "a non-zero normal");
+    shape.normal.normalize();
+    p.rejectUnknownKeys();
+  } else {
+    shape.kind = ShapeSpec::Kind::Mesh;
+    shape.meshFile = r.checkedString(r.raw("mesh"), r.pathOf("mesh"), {});
+    const std::string ext = fs::path(shape.meshFile).extension().string();
+    if (ext != ".obj" && ext != ".ply" && ext != ".OBJ" && ext != ".PLY")
+      fail(r.file(), r.pathOf("mesh"), describe(r.raw("mesh")), "a path ending in .obj or .ply");
+    shape.meshPath = resolveMeshPath(r.file(), shape.meshFile, r.pathOf("mesh"));
+    shape.transform = readTransform(r);
+  }
+  return shape;
+}
+
+MaterialIndex readMaterialName(ObjectReader& r, const std::vector<MaterialSpec>& materials) {
+  std::string list;
+  for (const auto& m : materials) list += (list.empty() ? "" : ", ") + ("\"" + m.name + "\"");
+  if (!r.has("material")) fail(r.file(), r.pathOf("material"), "nothing", "a material name: one of " + list);
+  const OrderedJson& v = r.raw("material");
+  if (v.is_string())
+    for (std::size_t k = 0; k < materials.size(); ++k)
+      if (materials[k].name == v.get<std::string>()) return MaterialIndex(k);
+  fail(r.file(), r.pathOf("material"), describe(v), "a material name: one of " + list);
+}
+
+}  // namespace
+
+Scene parseScene(const OrderedJson& document, const std::string& file) {
+  Scene scene;
+  scene.file = file;
+  ObjectReader top(document, "", file);
+
+  if (top.has("simulation")) {
+    ObjectReader s = top.object("simulation");
+    SimulationSpec& sim = scene.simulation;
+    sim.particleSpacing = s.number("particleSpacing", sim.particleSpacing, 1e-5, 10, "in [1e-5, 10] (m)");
+    sim.endTime = s.number("endTime", sim.endTime, 0, 1e7, ">= 0 (s)");
+    sim.gravity = s.vec3("gravity", sim.gravity);
+    sim.maxTimeStep = s.number("maxTimeStep", sim.maxTimeStep, 1e-9, 1, "in [1e-9, 1] (s)");
+    sim.minTimeStep = s.number("minTimeStep", sim.minTimeStep, 1e-15, 1e-2, "in [1e-15, 1e-2] (s)");
+    sim.cfl = s.number("cfl", sim.cfl, 1e-3, 1, "in (0, 1]");
+    sim.speedOfSound = s.number("speedOfSound", sim.speedOfSound, 0, 1e5, ">= 0 (m/s; 0 = 10 x expectedMaxSpeed)");
+    sim.expectedMaxSpeed = s.number("expectedMaxSpeed", sim.expectedMaxSpeed, 0, 1e4, ">= 0 (m/s; 0 = estimated)");
+    sim.xsph = s.number("xsph", sim.xsph, 0, 1, "in [0, 1]");
+    sim.artificialViscosity = s.number("artificialViscosity", sim.artificialViscosity, 0, 10, "in [0, 10] (alpha, BT07)");
+    sim.seed = s.integer("seed", sim.seed, 0, 2147483647, ">= 0");
+    sim.reorderEvery = s.integer("reorderEvery", sim.reorderEvery, 1, 1000000, ">= 1 (steps)");
+    if (sim.minTimeStep > sim.maxTimeStep)
+      fail(file, s.pathOf("minTimeStep"), std::to_string(sim.minTimeStep), "a value <= simulation.maxTimeStep");
+    s.rejectUnknownKeys();
+  }
+
+  if (!top.has("domain")) fail(file, "domain", "nothing", "an object { \"min\": [x,y,z], \"max\": [x,y,z] }");
+  {
+    ObjectReader d = top.object("domain");
+    scene.domainMin = d.vec3("min", scene.domainMin, true);
+    scene.domainMax = d.vec3("max", scene.domainMax, true);
+    if ((scene.domainMax.array() <= scene.domainMin.array()).any())
+      fail(file, "domain.max", describe(document["domain"]["max"]), "max > min on every axis");
+    d.rejectUnknownKeys();
+  }
+
+  if (!top.has("materials")) fail(file, "materials", "nothing", "an object of named materials");
+  {
+    ObjectReader m = top.object("materials");
+    const OrderedJson& node = top.raw("materials");
+    if (node.empty()) fail(file, "materials", "{}", "at least one material");
+    for (auto it = node.begin(); it != node.end(); ++it) {
+      ObjectReader mr = m.object(it.key());
+      MaterialSpec spec;
+      spec.name = it.key();
+      spec.type = mr.string("type", "fluid", {"fluid"});
+      spec.density = mr.requiredNumber("density", 1, 1e5, "in [1, 1e5] (kg/m^3)");
+      spec.viscosity = mr.number("viscosity", spec.viscosity, 0, 1e3, "in [0, 1e3] (m^2/s, kinematic)");
+      mr.rejectUnknownKeys();
+      scene.materials.push_back(spec);
+    }
+  }
+
+  if (top.has("bodies")) {
+    const OrderedJson& list = top.raw("bodies");
+    if (!list.is_array()) fail(file, "bodies", describe(list), "an array of bodies");
+    for (std::size_t k = 0; k < list.size(); ++k) {
+      ObjectReader b(list[k], "bodies[" + std::to_string(k) + "]", file);
+      BodySpec body;
+      body.material = readMaterialName(b, scene.materials);
+      body.shape = readShape(b, false);
+      body.velocity = b.vec3("velocity", body.velocity);
+      b.rejectUnknownKeys();
+      scene.bodies.push_back(body);
+    }
+  }
+
+  if (top.has("emitters")) {
+    const OrderedJson& list = top.raw("emitters");
+    if (!list.is_array()) fail(file, "emitters", describe(list), "an array of emitters");
+    for (std::size_t k = 0; k < list.size(); ++k) {
+      ObjectReader e(list[k], "emitters[" + std::to_string(k) + "]", file);
+      EmitterSpec em;
+      em.material = readMaterialName(e, scene.materials);
+      if (!e.has("type")) fail(file, e.pathOf("type"), "nothing", "one of \"jet\", \"rain\"");
+      const std::string type = e.string("type", "jet", {"jet", "rain"});
+      em.start = e.number("start", 0, 0, kHuge, ">= 0 (s)");
+      em.end = e.number("end", scene.simulation.endTime, 0, kHuge, ">= 0 (s)");
+      if (em.end < em.start) fail(file, e.pathOf("end"), std::to_string(em.end), "end >= start");
+      if (type == "jet") {
+        em.kind = EmitterSpec::Kind::Jet;
+        em.center = e.vec3("center", em.center, true);
+        em.direction = e.vec3("direction", em.direction, true);
+        if (em.direction.norm() < 1e-12) fail(file, e.pathOf("direction"), "a zero vector", "a non-zero direction");
+        em.direction.normalize();
+        em.radius = e.requiredNumber("radius", 1e-6, 100, "in [1e-6, 100] (m)");
+        em.speed = e.requiredNumber("speed", 1e-6, 1e4, "in [1e-6, 1e4] (m/s)");
+      } else {
+        em.kind = EmitterSpec::Kind::Rain;
+        readBox(e, "box", em.boxMin, em.boxMax);
+        em.rate = e.requiredNumber("rate", 0, 1e9, ">= 0 (drops per second)");
+        em.dropRadius = e.number("dropRadius", em.dropRadius, 1e-6, 10, "in [1e-6, 10] (m)");
+        em.dropVelocity = e.vec3("velocity", em.dropVelocity);
+      }
+      e.rejectUnknownKeys();
+      scene.emitters.push_back(em);
+    }
+  }
+
+  if (top.has("boundaries")) {
+    const OrderedJson& list = top.raw("boundaries");
+    if (!list.is_array()) fail(file, "boundaries", describe(list), "an array of boundaries");
+    for (std::size_t k = 0; k < list.size(); ++k) {
+      ObjectReader b(list[k], "boundaries[" + std::to_string(k) + "]", file);
+      BoundarySpec bs;
+      bs.shape = readShape(b, true);
+      if (b.has("open")) {
+        if (bs.shape.kind != ShapeSpec::Kind::Box)
+          fail(file, b.pathOf("open"), describe(b.raw("open")), "\"open\" only on a box boundary");
+        const std::vector<std::string> faces{"none", "top", "bottom", "-x", "+x", "-y", "+y", "-z", "+z"};
+        const OrderedJson& open = b.raw("open");
+        std::vector<OrderedJson> items;
+        if (open.is_array()) items.assign(open.begin(), open.end()); else items.push_back(open);
+        for (std::size_t f = 0; f < items.size(); ++f) {
+          std::string face = b.checkedString(items[f], b.pathOf("open"), faces);
+          if (face == "top") face = "+y";
+          if (face == "bottom") face = "-y";
+          if (face != "none") bs.openFaces.push_back(face);
+        }
+      }
+      bs.friction = b.number("friction", bs.friction, 0, 100, "in [0, 100]");
+      b.rejectUnknownKeys();
+      scene.boundaries.push_back(bs);
+    }
+  }
+
+  if (top.has("output")) {
+    ObjectReader o = top.object("output");
+    scene.output.fps = o.number("fps", scene.output.fps, 1e-3, 1e5, "in [1e-3, 1e5] (frames per simulated second)");
+    if (o.has("formats")) {
+      const OrderedJson& f = o.raw("formats");
+      if (!f.is_array()) fail(file, "output.formats", describe(f), "an array of \"vtu\", \"ply\"");
+      scene.output.formats.clear();
+      for (const auto& item : f) scene.output.formats.push_back(o.checkedString(item, "output.formats", {"vtu", "ply"}));
+    }
+    o.rejectUnknownKeys();
+  }
+
+  top.rejectUnknownKeys();
+  return scene;
+}
+
+void applyOverride(OrderedJson& document, const std::string& assignment, const std::string& file) {
+  const auto eq = assignment.find('=');
+  if (eq == std::string::npos || eq == 0)
+    throw SceneError(file + ": --set " + assignment + ": expected path=value, e.g. simulation.particleSpacing=0.01");
+  const std::string path = assignment.substr(0, eq), text = assignment.substr(eq + 1);
+  OrderedJson value;
+  try {
+    value = OrderedJson::parse(text);
+  } catch (const std::exception&) {
+    value = text;  // a bare word is a string
+  }
+  OrderedJson* node = &document;
+  std::stringstream parts(path);
+  std::string part, walked;
+  while (std::getline(parts, part, '.')) {
+    walked += (walked.empty() ? "" : ".") + part;
+    if (node->is_array()) {
+      std::size_t index = 0;
+      try {
+        index = std::stoul(part);
+      } catch (const std::exception&) {
+        throw SceneError(file + ": --set " + path + ": " + walked + " is an array; expected an index 0.." +
+                         std::to_string(node->size()));
+      }
+      if (index >= node->size())
+        throw SceneError(file + ": --set " + path + ": index " + part + " out of range; the array has " +
+                         std::to_string(node->size()) + " elements");
+      node = &(*node)[index];
+    } else if (node->is_object() || node->is_null()) {
+      node = &(*node)[part];
+    } else {
+      throw SceneError(file + ": --set " + path + ": " + walked + " is not an object or array");
+    }
+  }
+  *node = value;
+}
+
+Scene loadScene(const std::string& file, const std::vector<std::string>& overrides) {
+  std::ifstream in(file);
+  if (!in) throw SceneError(file + ": cannot open the scene file (does it exist and is it readable?)");
+  OrderedJson document;
+  try {
+    document = OrderedJson::parse(in);
+  } catch (const nlohmann::json::parse_error& e) {
+    throw SceneError(file + ": malformed JSON: " + e.what());
+  }
+  for (const auto& o : overrides) applyOverride(document, o, file);
+  return parseScene(document, file);
+}
+
+}  // namespace silt

@@ -1,0 +1,158 @@
+#include <cmath>
+
+#include "silt/boundary/sampling.h"
+#include "silt/fluid/tait.h"
+#include "silt/scene/fill.h"
+#include "silt/scene/scene_parser.h"
+#include "silt/sim/world.h"
+
+namespace silt {
+namespace {
+
+std::vector<Vec3d> sampleBody(const ShapeSpec& shape, double dx) {
+  switch (shape.kind) {
+    case ShapeSpec::Kind::Box: return fillBox(shape.min, shape.max, dx);
+    case ShapeSpec::Kind::Sphere: return fillSphere(shape.center, shape.radius, dx);
+    case ShapeSpec::Kind::Mesh: {
+      TriangleMesh mesh = readMesh(shape.meshPath);
+      transformMesh(mesh, shape.transform);
+      return fillMesh(mesh, dx);
+    }
+    case ShapeSpec::Kind::Plane: break;
+  }
+  return {};
+}
+
+// Boundary samples with their volumes; 0 = computed by the Akinci formula.
+VolumeSamples sampleBoundary(const BoundarySpec& spec, const Scene& scene, double dx) {
+  const ShapeSpec& shape = spec.shape;
+  auto surface = [](std::vector<Vec3d> points) {
+    VolumeSamples s;
+    s.volumes.assign(points.size(), 0.0);
+    s.points = std::move(points);
+    return s;
+  };
+  switch (shape.kind) {
+    case ShapeSpec::Kind::Box: return sampleBoxContainer(shape.min, shape.max, dx, spec.openFaces);
+    case ShapeSpec::Kind::Sphere: return surface(sampleSphereSurface(shape.center, shape.radius, dx));
+    case ShapeSpec::Kind::Plane:
+      return surface(samplePlane(shape.point, shape.normal, scene.domainMin, scene.domainMax, dx));
+    case ShapeSpec::Kind::Mesh: {
+      TriangleMesh mesh = readMesh(shape.meshPath);
+      transformMesh(mesh, shape.transform);
+      return surface(sampleMeshSurface(mesh, dx));
+    }
+  }
+  return {};
+}
+
+// The expected maximum speed when the scene gives none: free fall from the
+// highest fluid point to the domain floor (sqrt(2 g H), BT07 sec. 4), or the
+// fastest body or emitter, whichever is larger.
+double estimateMaxSpeed(const Scene& scene, const ParticleStore& particles) {
+  const Vec3d g = scene.simulation.gravity;
+  const double gMag = g.norm();
+  const Vec3d down = gMag > 0 ? Vec3d(g / gMag) : Vec3d(0, -1, 0);
+  // Height above the lowest corner of the domain along gravity.
+  double floor = 1e300;
+  for (int c = 0; c < 8; ++c) {
+    const Vec3d corner((c & 1) ? scene.domainMax[0] : scene.domainMin[0], (c & 2) ? scene.domainMax[1] : scene.domainMin[1],
+                       (c & 4) ? scene.domainMax[2] : scene.domainMin[2]);
+    floor = std::min(floor, -down.dot(corner));
+  }
+  double highest = floor, speed = 0;
+  for (std::size_t i = 0; i < particles.size(); ++i) {
+    highest = std::max(highest, -down.dot(particles.position[i].cast<double>()));
+    speed = std::max(speed, double(particles.velocity[i].norm()));
+  }
+  for (const auto& e : scene.emitters) {
+    const Vec3d top = e.kind == EmitterSpec::Kind::Jet ? e.center : Vec3d(e.boxMax);
+    highest = std::max(highest, -down.dot(top));
+    speed = std::max(speed, e.kind == EmitterSpec::Kind::Jet ? e.speed : e.dropVelocity.norm());
+  }
+  const double fall = std::sqrt(2 * gMag * std::max(0.0, highest - floor));
+  return std::max(0.1, std::sqrt(speed * speed + fall * fall));
+}
+
+}  // namespace
+
+World buildWorld(const Scene& sceneIn) {
+  World world;
+  world.scene = sceneIn;
+  Scene& scene = world.scene;
+  const SimulationSpec& sim = scene.simulation;
+  const double dx = sim.particleSpacing;
+
+  SimulationParams& p = world.params;
+  p.spacing = Real(dx);
+  p.supportRadius = Real(2 * dx);  // physics.md decision 1
+  p.smoothingLength = Real(dx);
+  p.gravity = sim.gravity.cast<Real>();
+  p.cfl = Real(sim.cfl);
+  p.maxTimeStep = Real(sim.maxTimeStep);
+  p.minTimeStep = Real(sim.minTimeStep);
+  p.xsph = Real(sim.xsph);
+  p.artificialViscosity = Real(sim.artificialViscosity);
+  p.reorderEvery = sim.reorderEvery;
+  p.domainMin = scene.domainMin.cast<Real>();
+  p.domainMax = scene.domainMax.cast<Real>();
+  world.kernel = CubicSplineKernel(p.supportRadius);
+
+  const std::size_t materialCount = scene.materials.size();
+  world.ledger.emittedCount.assign(materialCount, 0);
+  world.ledger.removedCount.assign(materialCount, 0);
+  world.ledger.emittedMass.assign(materialCount, 0);
+  world.ledger.removedMass.assign(materialCount, 0);
+  world.ledger.initialMass.assign(materialCount, 0);
+
+  // Bodies, as lattices; the points outside the domain are dropped here, and
+  // the points inside count as the initial mass.
+  for (std::size_t k = 0; k < scene.bodies.size(); ++k) {
+    const BodySpec& body = scene.bodies[k];
+    const double mass = scene.materials[body.material].density * dx * dx * dx;
+    std::size_t added = 0;
+    for (const Vec3d& x : sampleBody(body.shape, dx)) {
+      if ((x.array() < scene.domainMin.array()).any() || (x.array() > scene.domainMax.array()).any()) continue;
+      world.particles.add(x.cast<Real>(), body.velocity.cast<Real>(), Real(mass), body.material);
+      world.ledger.initialMass[body.material] += Real(mass);
+      ++added;
+    }
+    if (added == 0)
+      throw SceneError(scene.file + ": bodies[" + std::to_string(k) +
+                       "]: found a shape that holds no particle inside the domain at particleSpacing " +
+                       std::to_string(dx) + "; expected a shape larger than the spacing, inside the domain");
+  }
+
+  // Speed of sound: c = 10 v_max keeps the density error near 1 % (physics.md sec. 2.1).
+  if (scene.simulation.speedOfSound <= 0) {
+    if (scene.simulation.expectedMaxSpeed <= 0)
+      scene.simulation.expectedMaxSpeed = estimateMaxSpeed(scene, world.particles);
+    scene.simulation.speedOfSound = 10 * scene.simulation.expectedMaxSpeed;
+  }
+  p.speedOfSound = Real(scene.simulation.speedOfSound);
+
+  for (const auto& m : scene.materials) {
+    MaterialParams mp;
+    mp.restDensity = Real(m.density);
+    mp.kinematicViscosity = Real(m.viscosity);
+    mp.taitStiffness = Real(m.density * scene.simulation.speedOfSound * scene.simulation.speedOfSound / kTaitExponent);
+    mp.particleMass = Real(m.density * dx * dx * dx);
+    world.materials.push_back(mp);
+  }
+
+  for (const auto& b : scene.boundaries) {
+    const VolumeSamples samples = sampleBoundary(b, scene, dx);
+    for (std::size_t k = 0; k < samples.points.size(); ++k) {
+      world.boundary.position.push_back(samples.points[k].cast<Real>());
+      world.boundary.volume.push_back(Real(samples.volumes[k]));
+      world.boundary.friction.push_back(Real(b.friction));
+    }
+  }
+  finalizeBoundary(world.boundary, world.kernel, p.domainMin, p.domainMax - p.domainMin);
+
+  for (std::size_t k = 0; k < scene.emitters.size(); ++k)
+    world.emitters.push_back(makeEmitter(scene.emitters[k], dx, std::uint64_t(sim.seed), k));
+  return world;
+}
+
+}  // namespace silt

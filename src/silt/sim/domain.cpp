@@ -1,0 +1,29 @@
+#include "silt/sim/domain.h"
+
+namespace silt {
+
+void emitAndRemove(World& world, double t0, double t1) {
+  ParticleStore& ps = world.particles;
+  for (auto& emitter : world.emitters) {
+    const MaterialIndex m = emitter.spec.material;
+    const Emission e = emit(emitter, t0, t1, world.params.spacing, world.materials[m].particleMass, ps);
+    world.ledger.emittedCount[m] += e.count;
+    world.ledger.emittedMass[m] += e.mass;
+  }
+  const std::size_t n = ps.size();
+  world.removeFlags.assign(n, 0);
+  bool any = false;
+  const Vec3 lo = world.params.domainMin, hi = world.params.domainMax;
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec3& x = ps.position[i];
+    if ((x.array() < lo.array()).any() || (x.array() > hi.array()).any()) {
+      world.removeFlags[i] = 1;
+      ++world.ledger.removedCount[ps.material[i]];
+      world.ledger.removedMass[ps.material[i]] += ps.mass[i];
+      any = true;
+    }
+  }
+  if (any) ps.removeFlagged(world.removeFlags);
+}
+
+}  // namespace silt

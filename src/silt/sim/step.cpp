@@ -1,0 +1,134 @@
+#include "silt/sim/step.h"
+
+#include <omp.h>
+
+#include <cmath>
+#include <sstream>
+
+#include "silt/fluid/density.h"
+#include "silt/fluid/forces.h"
+#include "silt/fluid/tait.h"
+#include "silt/fluid/xsph.h"
+#include "silt/sim/domain.h"
+
+namespace silt {
+namespace {
+
+struct Extremes {
+  Real maxSpeed2 = 0, maxAcceleration2 = 0;
+  bool finite = true;
+};
+
+Extremes measureExtremes(const ParticleStore& particles) {
+  Real speed2 = 0, accel2 = 0;
+  int finite = 1;
+  const std::size_t n = particles.size();
+#pragma omp parallel for schedule(static) reduction(max : speed2, accel2) reduction(min : finite)
+  for (std::size_t i = 0; i < n; ++i) {
+    const Real s = particles.velocity[i].squaredNorm(), a = particles.acceleration[i].squaredNorm();
+    if (!std::isfinite(s) || !std::isfinite(a) || !particles.position[i].allFinite()) finite = 0;
+    speed2 = std::max(speed2, s);
+    accel2 = std::max(accel2, a);
+  }
+  return {speed2, accel2, finite != 0};
+}
+
+[[noreturn]] void reportNonFinite(const World& world) {
+  const ParticleStore& ps = world.particles;
+  for (std::size_t i = 0; i < ps.size(); ++i) {
+    if (ps.position[i].allFinite() && ps.velocity[i].allFinite() && ps.acceleration[i].allFinite()) continue;
+    std::ostringstream s;
+    s << "the simulation blew up at t = " << world.time << " s (step " << world.steps << "): particle id "
+      << ps.id[i] << " has position (" << ps.position[i].transpose() << "), velocity (" << ps.velocity[i].transpose()
+      << "), density " << ps.density[i] << ", pressure " << ps.pressure[i]
+      << ". Try a smaller simulation.maxTimeStep or cfl, or a larger speedOfSound.";
+    throw SimulationError(s.str());
+  }
+  throw SimulationError("the simulation blew up: non-finite values");
+}
+
+void integrate(World& world, Real dt) {
+  ParticleStore& ps = world.particles;
+  const std::size_t n = ps.size();
+  // Symplectic Euler: velocity first, then position with the new velocity.
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) ps.velocity[i] += dt * ps.acceleration[i];
+  if (world.params.xsph > 0)
+    applyXsph(ps, world.fluidNeighbours, world.kernel, world.params.xsph, world.velocityCorrection);
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) ps.position[i] += dt * ps.velocity[i];
+}
+
+}  // namespace
+
+Real chooseTimeStep(const World& world) {
+  const SimulationParams& p = world.params;
+  const Extremes e = measureExtremes(world.particles);
+  if (!e.finite) reportNonFinite(world);
+  const Real h = p.smoothingLength;
+  Real dt = p.maxTimeStep;
+  dt = std::min(dt, p.cfl * h / (p.speedOfSound + std::sqrt(e.maxSpeed2)));
+  if (e.maxAcceleration2 > 0) dt = std::min(dt, Real(0.25) * std::sqrt(h / std::sqrt(e.maxAcceleration2)));
+  Real maxViscosity = 0;
+  for (const auto& m : world.materials) maxViscosity = std::max(maxViscosity, m.kinematicViscosity);
+  if (maxViscosity > 0) dt = std::min(dt, Real(0.125) * h * h / maxViscosity);
+  return dt;
+}
+
+void step(World& world, Real dt) {
+  ParticleStore& ps = world.particles;
+  const SimulationParams& p = world.params;
+  double t0 = omp_get_wtime();
+
+  if (world.steps % std::uint64_t(p.reorderEvery) == 0)
+    ps.permute(mortonOrder(ps.position, p.domainMin, p.supportRadius));
+  world.grid.build(ps.position, p.domainMin, p.domainMax - p.domainMin, p.supportRadius);
+  findNeighbours(world.grid, ps.position, ps.position, p.supportRadius, world.fluidNeighbours);
+  findNeighbours(world.boundary.grid, world.boundary.position, ps.position, p.supportRadius,
+                 world.boundaryNeighbours);
+  double t1 = omp_get_wtime();
+  world.times.neighbours += t1 - t0;
+
+  computeDensity(ps, world.fluidNeighbours, world.boundary, world.boundaryNeighbours, world.kernel, world.materials);
+  computePressure(ps, world.materials);
+  double t2 = omp_get_wtime();
+  world.times.density += t2 - t1;
+
+  computeFluidAccelerations(ps, world.fluidNeighbours, world.boundary, world.boundaryNeighbours, world.kernel,
+                            world.materials, {p.gravity, p.smoothingLength, p.speedOfSound, p.artificialViscosity});
+  double t3 = omp_get_wtime();
+  world.times.forces += t3 - t2;
+
+  integrate(world, dt);
+  double t4 = omp_get_wtime();
+  world.times.integration += t4 - t3;
+
+  world.particleSteps += ps.size();
+  const double tNew = world.time + dt;
+  emitAndRemove(world, world.time, tNew);
+  world.time = tNew;
+  ++world.steps;
+  world.lastTimeStep = dt;
+  world.times.emission += omp_get_wtime() - t4;
+}
+
+void advanceTo(World& world, double endTime) {
+  while (world.time < endTime) {
+    Real dt = chooseTimeStep(world);
+    if (dt < world.params.minTimeStep) {
+      std::ostringstream s;
+      s << "the time step fell to " << dt << " s at t = " << world.time << " s, below simulation.minTimeStep = "
+        << world.params.minTimeStep << " s: the accelerations are out of bounds (the simulation is unstable)";
+      throw SimulationError(s.str());
+    }
+    // Land exactly on the frame time without a sliver of a step.
+    const double remaining = endTime - world.time;
+    const bool last = remaining <= double(dt);
+    if (last) dt = Real(remaining);
+    else if (remaining < 1.5 * double(dt)) dt = Real(0.5 * remaining);
+    step(world, dt);
+    if (last) world.time = endTime;
+  }
+}
+
+}  // namespace silt

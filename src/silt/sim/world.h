@@ -1,0 +1,66 @@
+#pragma once
+// The simulated world: particles, boundaries, emitters and the constants the
+// stages read. Built from a Scene by buildWorld; advanced by step().
+#include <cstdint>
+#include <vector>
+
+#include "silt/boundary/boundary_particles.h"
+#include "silt/core/kernel.h"
+#include "silt/core/material.h"
+#include "silt/core/neighbour_grid.h"
+#include "silt/core/particle_store.h"
+#include "silt/scene/emitters.h"
+#include "silt/scene/scene.h"
+
+namespace silt {
+
+struct SimulationParams {
+  Real spacing;          // dx
+  Real supportRadius;    // h_s = 2 dx
+  Real smoothingLength;  // h = h_s / 2, used in time-step limits (BT07)
+  Real speedOfSound;
+  Vec3 gravity;
+  Real cfl, maxTimeStep, minTimeStep, xsph, artificialViscosity;
+  int reorderEvery;
+  Vec3 domainMin, domainMax;
+};
+
+// What entered and left the world, per material, for the mass balance.
+struct MassLedger {
+  std::vector<std::uint64_t> emittedCount, removedCount;
+  std::vector<double> emittedMass, removedMass, initialMass;
+};
+
+struct StageTimes {
+  double neighbours = 0, density = 0, forces = 0, integration = 0, emission = 0;
+  double total() const { return neighbours + density + forces + integration + emission; }
+};
+
+struct World {
+  Scene scene;  // resolved: speedOfSound filled in
+  SimulationParams params;
+  CubicSplineKernel kernel{1};
+  std::vector<MaterialParams> materials;
+  ParticleStore particles;
+  BoundaryParticles boundary;
+  std::vector<EmitterState> emitters;
+  MassLedger ledger;
+
+  double time = 0;
+  std::uint64_t steps = 0;
+  std::uint64_t particleSteps = 0;  // sum over steps of the particle count
+  double lastTimeStep = 0;
+  StageTimes times;
+
+  // Scratch shared by the stages of one step.
+  UniformGrid grid;
+  NeighbourLists fluidNeighbours, boundaryNeighbours;
+  std::vector<Vec3> velocityCorrection;
+  std::vector<char> removeFlags;
+};
+
+// Builds the initial state: lattice bodies, boundary samples, emitters.
+// Throws SceneError or MeshError on bad input, before anything is written.
+World buildWorld(const Scene& scene);
+
+}  // namespace silt
