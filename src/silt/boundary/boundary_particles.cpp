@@ -21,4 +21,26 @@ void finalizeBoundary(BoundaryParticles& boundary, const CubicSplineKernel& kern
   }
 }
 
+void extrapolateBoundaryPressure(BoundaryParticles& boundary, const std::vector<Vec3>& fluidPosition,
+                                 const std::vector<Real>& fluidDensity, const std::vector<Real>& fluidPressure,
+                                 const NeighbourLists& boundaryToFluid, const CubicSplineKernel& kernel,
+                                 const Vec3& gravity) {
+  const std::size_t n = boundary.size();
+  boundary.pressure.resize(n);
+#pragma omp parallel for schedule(static)
+  for (std::size_t b = 0; b < n; ++b) {
+    const Vec3 xb = boundary.position[b];
+    Real weight = 0, pressureSum = 0, hydrostatic = 0;
+    for (std::uint32_t k = boundaryToFluid.begin(b); k < boundaryToFluid.end(b); ++k) {
+      const std::uint32_t f = boundaryToFluid.index[k];
+      const Vec3 xbf = xb - fluidPosition[f];
+      const Real w = kernel.value(xbf.norm());
+      weight += w;
+      pressureSum += fluidPressure[f] * w;
+      hydrostatic += fluidDensity[f] * gravity.dot(xbf) * w;
+    }
+    boundary.pressure[b] = weight > 0 ? std::max(Real(0), (pressureSum + hydrostatic) / weight) : Real(0);
+  }
+}
+
 }  // namespace silt

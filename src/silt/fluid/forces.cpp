@@ -53,20 +53,19 @@ void computeFluidAccelerations(ParticleStore& particles, const NeighbourLists& n
     }
     Vec3 acceleration = pressureForce / m[i] + kViscosityFactor * viscous + artificial + params.gravity;
 
-    // Boundary pressure, Akinci 2012 eq. 10: F = -m_i Psi_b p_i/rho_i^2 grad W.
-    // It is the exact gradient of the fluid's compression energy through the
-    // boundary term of the density, so walls neither add nor remove energy;
-    // the mirrored form (p_b = p_i) doubles it and was measured to pump
-    // energy into a resting tank (docs/model.md). Friction: Akinci eq. 11.
+    // Boundary pressure: the symmetric pair force with the wall sample as a
+    // frozen particle of volume V_b (Akinci 2012 eq. 10 with Psi_b = rho_0 V_b)
+    // and the wall pressure extrapolated from the fluid (Adami 2012), rho_b = rho_0.
+    // Friction: Akinci eq. 11.
     const Real rho0 = mi.restDensity;
-    const Real pressureTermWall = p[i] / (rho[i] * rho[i]);
+    const Real invRho0Squared = Real(1) / (rho0 * rho0);
     for (std::uint32_t k = boundaryNeighbours.begin(i); k < boundaryNeighbours.end(i); ++k) {
       const std::uint32_t b = boundaryNeighbours.index[k];
       const Vec3 xib = xi - boundary.position[b];
       const Real r2 = xib.squaredNorm();
       const Vec3 gradW = kernel.gradient(xib, std::sqrt(r2));
       const Real psi = rho0 * boundary.volume[b];
-      acceleration -= psi * pressureTermWall * gradW;
+      acceleration -= psi * (p[i] / (rho[i] * rho[i]) + boundary.pressure[b] * invRho0Squared) * gradW;
       const Real approach = vi.dot(xib);
       const Real sigma = boundary.friction[b];
       if (sigma > 0 && approach < 0) {

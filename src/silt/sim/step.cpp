@@ -86,11 +86,14 @@ void step(World& world, Real dt) {
   findNeighbours(world.grid, ps.position, ps.position, p.supportRadius, world.fluidNeighbours);
   findNeighbours(world.boundary.grid, world.boundary.position, ps.position, p.supportRadius,
                  world.boundaryNeighbours);
+  findNeighbours(world.grid, ps.position, world.boundary.position, p.supportRadius, world.boundaryToFluid);
   double t1 = omp_get_wtime();
   world.times.neighbours += t1 - t0;
 
   computeDensity(ps, world.fluidNeighbours, world.boundary, world.boundaryNeighbours, world.kernel, world.materials);
   computePressure(ps, world.materials);
+  extrapolateBoundaryPressure(world.boundary, ps.position, ps.density, ps.pressure, world.boundaryToFluid,
+                              world.kernel, p.gravity);
   double t2 = omp_get_wtime();
   world.times.density += t2 - t1;
 

@@ -54,7 +54,7 @@ struct World {
 
   // Scratch shared by the stages of one step.
   UniformGrid grid;
-  NeighbourLists fluidNeighbours, boundaryNeighbours;
+  NeighbourLists fluidNeighbours, boundaryNeighbours, boundaryToFluid;
   std::vector<Vec3> velocityCorrection;
   std::vector<char> removeFlags;
 };

@@ -1,0 +1,34 @@
+#include <gtest/gtest.h>
+#include <omp.h>
+
+#include "silt/io/frame.h"
+#include "silt/sim/step.h"
+#include "test_support.h"
+
+using namespace silt;
+
+namespace {
+std::vector<std::string> framesWithThreads(int threads) {
+  omp_set_num_threads(threads);
+  // A dam break with a jet: reordering, emission and splashes all happen.
+  World w = test::loadWorld(
+      "scenes/dam_break.json",
+      {"simulation.particleSpacing=0.006", "simulation.reorderEvery=3",
+       R"(emitters=[{"material":"water","type":"jet","center":[0.3,0.12,0.01],"direction":[-1,-0.5,0],"radius":0.008,"speed":1.5,"start":0.01,"end":0.1}])"});
+  std::vector<std::string> frames;
+  for (int k = 1; k <= 3; ++k) {
+    advanceTo(w, 0.04 * k);
+    frames.push_back(encodePly(collectFrame(w, k)));
+  }
+  omp_set_num_threads(omp_get_num_procs());
+  return frames;
+}
+}  // namespace
+
+// Same scene, same seed: bitwise identical frames with 1 and 2 threads.
+TEST(Determinism, OneAndTwoThreadsGiveIdenticalFrames) {
+  const auto one = framesWithThreads(1), two = framesWithThreads(2);
+  ASSERT_EQ(one.size(), two.size());
+  for (std::size_t k = 0; k < one.size(); ++k) EXPECT_TRUE(one[k] == two[k]) << "frame " << k + 1 << " differs";
+  EXPECT_NE(one.front(), one.back());  // the scene does move
+}

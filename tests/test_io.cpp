@@ -1,0 +1,118 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+
+#include "silt/boundary/mesh.h"
+#include "silt/boundary/sampling.h"
+#include "silt/io/frame.h"
+#include "silt/scene/fill.h"
+#include "test_support.h"
+
+using namespace silt;
+namespace fs = std::filesystem;
+
+namespace {
+// An icosphere-free closed mesh: a cube of side 2 centred at the origin.
+void writeCubeObj(const std::string& path) {
+  std::ofstream f(path);
+  f << "v -1 -1 -1\nv 1 -1 -1\nv 1 1 -1\nv -1 1 -1\nv -1 -1 1\nv 1 -1 1\nv 1 1 1\nv -1 1 1\n"
+       "f 1 3 2\nf 1 4 3\nf 5 6 7\nf 5 7 8\nf 1 2 6\nf 1 6 5\nf 4 7 3\nf 4 8 7\nf 1 5 8\nf 1 8 4\nf 2 3 7\nf 2 7 6\n";
+}
+void writeCubePly(const std::string& path) {
+  std::ofstream f(path, std::ios::binary);
+  f << "ply\nformat binary_little_endian 1.0\nelement vertex 8\nproperty float x\nproperty float y\nproperty float z\n"
+       "element face 6\nproperty list uchar int vertex_indices\nend_header\n";
+  const float v[8][3] = {{-1, -1, -1}, {1, -1, -1}, {1, 1, -1}, {-1, 1, -1}, {-1, -1, 1}, {1, -1, 1}, {1, 1, 1}, {-1, 1, 1}};
+  f.write(reinterpret_cast<const char*>(v), sizeof v);
+  const int quads[6][4] = {{0, 3, 2, 1}, {4, 5, 6, 7}, {0, 1, 5, 4}, {3, 7, 6, 2}, {0, 4, 7, 3}, {1, 2, 6, 5}};
+  for (const auto& q : quads) {
+    const unsigned char n = 4;
+    f.write(reinterpret_cast<const char*>(&n), 1);
+    f.write(reinterpret_cast<const char*>(q), sizeof q);
+  }
+}
+}  // namespace
+
+TEST(Mesh, ObjAndPlyCubesFillToTheirVolume) {
+  const std::string obj = (fs::temp_directory_path() / "silt_cube.obj").string();
+  const std::string ply = (fs::temp_directory_path() / "silt_cube.ply").string();
+  writeCubeObj(obj);
+  writeCubePly(ply);
+  for (const auto& path : {obj, ply}) {
+    TriangleMesh mesh = readMesh(path);
+    EXPECT_EQ(mesh.triangles.size(), 12u) << path;
+    Transform t;
+    t.scale = Vec3d(0.05, 0.05, 0.05);  // a 0.1 m cube
+    t.translate = Vec3d(1, 2, 3);
+    transformMesh(mesh, t);
+    const double dx = 0.01;
+    const auto points = fillMesh(mesh, dx);
+    // 10 x 10 x 10 lattice cells fit the cube exactly.
+    EXPECT_EQ(points.size(), 1000u) << path;
+    for (const auto& p : points) EXPECT_LT((p - Vec3d(1, 2, 3)).cwiseAbs().maxCoeff(), 0.05) << path;
+  }
+}
+
+TEST(Mesh, SphereFillMatchesTheSphereVolume) {
+  const double dx = 0.005, radius = 0.05;
+  const auto points = fillSphere(Vec3d::Zero(), radius, dx);
+  const double volume = points.size() * dx * dx * dx;
+  EXPECT_NEAR(volume, 4.0 / 3.0 * kPi * radius * radius * radius, 0.03 * volume);
+}
+
+TEST(Mesh, BadFilesAreRefused) {
+  const std::string path = (fs::temp_directory_path() / "silt_bad.ply").string();
+  std::ofstream(path) << "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nend_header\n1\n";
+  EXPECT_THROW(readMesh(path), MeshError);
+  EXPECT_THROW(readMesh("/nonexistent.obj"), MeshError);
+}
+
+TEST(Frames, PlyHasTheContractPropertiesInIdOrder) {
+  World w = test::loadWorld("scenes/dam_break.json", {"simulation.particleSpacing=0.01"});
+  std::reverse(w.particles.position.begin(), w.particles.position.end());  // storage order != id order
+  std::reverse(w.particles.id.begin(), w.particles.id.end());
+  const std::string ply = encodePly(collectFrame(w, 0));
+  const std::string header = ply.substr(0, ply.find("end_header\n") + 11);
+  EXPECT_NE(header.find("format binary_little_endian 1.0"), std::string::npos);
+  const char* names[] = {"x", "y", "z", "vx", "vy", "vz", "id", "material", "density", "pressure"};
+  std::size_t at = 0;
+  for (const char* name : names) {
+    const std::size_t found = header.find(std::string(" ") + name + "\n", at);
+    ASSERT_NE(found, std::string::npos) << name;
+    at = found;
+  }
+  const std::size_t n = w.particles.size();
+  ASSERT_EQ(ply.size(), header.size() + n * 40);
+  for (std::size_t k = 0; k < n; ++k) {
+    std::int32_t id;
+    std::memcpy(&id, ply.data() + header.size() + k * 40 + 24, 4);
+    ASSERT_EQ(id, std::int32_t(k));
+  }
+}
+
+TEST(Frames, VtuDeclaresEveryArrayWithMatchingAppendedSizes) {
+  World w = test::loadWorld("scenes/dam_break.json", {"simulation.particleSpacing=0.01"});
+  const std::string vtu = encodeVtu(collectFrame(w, 0));
+  for (const char* name : {"velocity", "id", "material", "density", "pressure", "connectivity", "offsets", "types"})
+    EXPECT_NE(vtu.find(std::string("Name=\"") + name + "\""), std::string::npos) << name;
+  const std::size_t start = vtu.find("<AppendedData encoding=\"raw\">");
+  ASSERT_NE(start, std::string::npos);
+  const std::size_t data = vtu.find('_', start) + 1;
+  std::uint64_t bytes;
+  std::memcpy(&bytes, vtu.data() + data, 8);
+  EXPECT_EQ(bytes, 12 * w.particles.size());  // the points block
+}
+
+TEST(Boundary, ContainerWallsContinueTheLattice) {
+  // A fluid particle at rest in the corner of a container sees the density of the bulk.
+  const double dx = 0.01;
+  const VolumeSamples walls = sampleBoxContainer(Vec3d(0, 0, 0), Vec3d(0.1, 0.1, 0.1), dx, {"+y"});
+  for (const auto& p : walls.points) EXPECT_LT(p[1], 0.1);  // the top is open
+  double volume = 0;
+  for (double v : walls.volumes) volume += v;
+  // Two layers of dx around the box, none above the open top: the shell volume exactly.
+  EXPECT_NEAR(volume, 0.14 * 0.12 * 0.14 - 0.1 * 0.1 * 0.1, 1e-9);
+}

@@ -1,0 +1,59 @@
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <random>
+
+#include "silt/core/neighbour_grid.h"
+
+using namespace silt;
+
+namespace {
+std::vector<Vec3> randomPoints(std::size_t n, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<float> u(0.f, 0.3f);
+  std::vector<Vec3> points(n);
+  for (auto& p : points) p = Vec3(u(rng), u(rng), u(rng));
+  return points;
+}
+
+void expectBruteForce(const std::vector<Vec3>& points, Real radius) {
+  UniformGrid grid;
+  grid.build(points, Vec3::Zero(), Vec3::Constant(Real(0.3)), radius);
+  NeighbourLists lists;
+  findNeighbours(grid, points, points, radius, lists);
+  std::size_t pairs = 0;
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    std::vector<std::uint32_t> expected;
+    for (std::size_t j = 0; j < points.size(); ++j)
+      if ((points[i] - points[j]).squaredNorm() < radius * radius) expected.push_back(std::uint32_t(j));
+    std::vector<std::uint32_t> found(lists.index.begin() + lists.begin(i), lists.index.begin() + lists.end(i));
+    std::sort(found.begin(), found.end());
+    ASSERT_EQ(found, expected) << "particle " << i;
+    pairs += expected.size();
+  }
+  EXPECT_EQ(lists.totalPairs(), pairs);
+  EXPECT_GT(pairs, points.size() * 5);  // the test covers real neighbourhoods
+}
+}  // namespace
+
+TEST(NeighbourGrid, EqualsBruteForceOnRandomPoints) { expectBruteForce(randomPoints(3000, 7), Real(0.03)); }
+
+TEST(NeighbourGrid, EqualsBruteForceAfterMortonReorder) {
+  std::vector<Vec3> points = randomPoints(3000, 11);
+  const std::vector<std::size_t> order = mortonOrder(points, Vec3::Zero(), Real(0.03));
+  std::vector<std::size_t> sorted = order;
+  std::sort(sorted.begin(), sorted.end());
+  for (std::size_t k = 0; k < sorted.size(); ++k) ASSERT_EQ(sorted[k], k);  // a permutation
+  std::vector<Vec3> reordered(points.size());
+  for (std::size_t k = 0; k < order.size(); ++k) reordered[k] = points[order[k]];
+  expectBruteForce(reordered, Real(0.03));
+}
+
+TEST(NeighbourGrid, PointsOutsideTheGridAreStillFound) {
+  std::vector<Vec3> points = {Vec3(-0.05f, 0.1f, 0.1f), Vec3(-0.04f, 0.1f, 0.1f), Vec3(0.005f, 0.1f, 0.1f)};
+  UniformGrid grid;
+  grid.build(points, Vec3::Zero(), Vec3::Constant(Real(0.3)), Real(0.03));
+  NeighbourLists lists;
+  findNeighbours(grid, points, points, Real(0.03), lists);
+  EXPECT_EQ(lists.end(0) - lists.begin(0), 2u);
+}

@@ -1,0 +1,88 @@
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "test_support.h"
+
+using namespace silt;
+namespace fs = std::filesystem;
+
+namespace {
+struct CommandResult {
+  int exitCode;
+  std::string output;
+};
+
+CommandResult runSilt(const std::string& arguments) {
+  const std::string command = std::string(SILT_BINARY) + " " + arguments + " 2>&1";
+  FILE* pipe = popen(command.c_str(), "r");
+  std::string output;
+  char buffer[4096];
+  while (std::size_t n = std::fread(buffer, 1, sizeof buffer, pipe)) output.append(buffer, n);
+  const int status = pclose(pipe);
+  return {WEXITSTATUS(status), output};
+}
+}  // namespace
+
+// Every file of the bad-scene corpus is refused with exit code 2, a message
+// that names the file, the JSON path and what is allowed, and no output.
+TEST(SceneErrors, CorpusIsRejectedWithClearMessages) {
+  std::ifstream list(test::sourcePath("tests/bad_scenes/expected.txt"));
+  std::string line;
+  int checked = 0;
+  while (std::getline(list, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    const auto bar = line.find('|');
+    const std::string file = line.substr(0, bar), expected = line.substr(bar + 1);
+    const std::string scene = test::sourcePath("tests/bad_scenes/" + file);
+    const fs::path out = fs::temp_directory_path() / ("silt_bad_" + file);
+    fs::remove_all(out);
+    const CommandResult r = runSilt("run " + scene + " -q -o " + out.string());
+    EXPECT_EQ(r.exitCode, 2) << file << ": " << r.output;
+    EXPECT_NE(r.output.find(expected), std::string::npos) << file << ": got\n" << r.output;
+    EXPECT_NE(r.output.find(file), std::string::npos) << file << ": the message must name the file";
+    EXPECT_FALSE(fs::exists(out)) << file << ": nothing may be written";
+    ++checked;
+  }
+  EXPECT_EQ(checked, 14);
+}
+
+TEST(SceneErrors, MissingSceneFileAndBadSetExitWithTwo) {
+  EXPECT_EQ(runSilt("run /nonexistent/scene.json -q").exitCode, 2);
+  const CommandResult r = runSilt("run " + test::sourcePath("scenes/hydrostatic.json") +
+                                  " -q --set materials.water.density=-5 -o /tmp/silt_never");
+  EXPECT_EQ(r.exitCode, 2);
+  EXPECT_NE(r.output.find("materials.water.density: found -5"), std::string::npos) << r.output;
+  EXPECT_EQ(runSilt("run").exitCode, 2);
+  EXPECT_EQ(runSilt("frobnicate").exitCode, 2);
+}
+
+TEST(SceneErrors, HelpExitsWithZero) {
+  const CommandResult r = runSilt("run --help");
+  EXPECT_EQ(r.exitCode, 0);
+  EXPECT_NE(r.output.find("--set"), std::string::npos);
+}
+
+TEST(SceneParser, DefaultsAndOverrides) {
+  const Scene s = loadScene(test::sourcePath("scenes/dam_break.json"),
+                            {"simulation.particleSpacing=0.01", "bodies.0.velocity=[1,0,0]", "output.fps=10"});
+  EXPECT_DOUBLE_EQ(s.simulation.particleSpacing, 0.01);
+  EXPECT_DOUBLE_EQ(s.bodies[0].velocity[0], 1.0);
+  EXPECT_DOUBLE_EQ(s.output.fps, 10);
+  EXPECT_DOUBLE_EQ(s.simulation.speedOfSound, 0.0);  // resolved by buildWorld
+  const World w = buildWorld(s);
+  // c = 10 v_max with v_max >= sqrt(2 g H), H the column top above the floor (0.114 + 0.02 m).
+  EXPECT_GE(w.params.speedOfSound, 10 * std::sqrt(2 * 9.81 * 0.13));
+  // The resolved scene round-trips through run.json's form.
+  const Scene again = parseScene(sceneToJson(w.scene), "run.json");
+  EXPECT_DOUBLE_EQ(again.simulation.speedOfSound, w.scene.simulation.speedOfSound);
+  EXPECT_EQ(again.bodies.size(), 1u);
+}
+
+TEST(SceneParser, OverrideOfMissingIndexIsAnError) {
+  EXPECT_THROW(loadScene(test::sourcePath("scenes/dam_break.json"), {"bodies.5.velocity=[1,0,0]"}), SceneError);
+  EXPECT_THROW(loadScene(test::sourcePath("scenes/dam_break.json"), {"novalue"}), SceneError);
+}
