@@ -20,7 +20,7 @@ void expectBruteForce(const std::vector<Vec3>& points, Real radius) {
   UniformGrid grid;
   grid.build(points, Vec3::Zero(), Vec3::Constant(Real(0.3)), radius);
   NeighbourLists lists;
-  findNeighbours(grid, points, points, radius, lists);
+  findNeighbours(grid, points, radius, lists);
   std::size_t pairs = 0;
   for (std::size_t i = 0; i < points.size(); ++i) {
     std::vector<std::uint32_t> expected;
@@ -54,6 +54,6 @@ TEST(NeighbourGrid, PointsOutsideTheGridAreStillFound) {
   UniformGrid grid;
   grid.build(points, Vec3::Zero(), Vec3::Constant(Real(0.3)), Real(0.03));
   NeighbourLists lists;
-  findNeighbours(grid, points, points, Real(0.03), lists);
+  findNeighbours(grid, points, Real(0.03), lists);
   EXPECT_EQ(lists.end(0) - lists.begin(0), 2u);
 }

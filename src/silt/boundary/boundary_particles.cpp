@@ -13,8 +13,8 @@ void finalizeBoundary(BoundaryParticles& boundary, const CubicSplineKernel& kern
     if (boundary.volume[b] > 0) continue;
     const Vec3 xb = boundary.position[b];
     Real sum = 0;
-    boundary.grid.forEachCandidate(xb, [&](std::uint32_t k) {
-      const Real r2 = (xb - boundary.position[k]).squaredNorm();
+    boundary.grid.forEachCandidate(xb, [&](std::uint32_t, const Vec3& xk) {
+      const Real r2 = (xb - xk).squaredNorm();
       if (r2 < radius2) sum += kernel.value(std::sqrt(r2));
     });
     boundary.volume[b] = Real(1) / sum;  // sum >= W(0) > 0: the sample itself is counted

@@ -10,7 +10,8 @@
 namespace silt {
 
 void UniformGrid::build(const std::vector<Vec3>& points, const Vec3& origin, const Vec3& extent,
-                        Real cellSize) {
+                        Real searchRadius) {
+  const Real cellSize = searchRadius / kReach;
   origin_ = origin;
   cellSize_ = cellSize;
   invCellSize_ = Real(1) / cellSize;
@@ -39,10 +40,12 @@ void UniformGrid::build(const std::vector<Vec3>& points, const Vec3& origin, con
   sortedIndex_.resize(n);
   std::vector<std::uint32_t> fill(cellStart_.begin(), cellStart_.end() - 1);
   for (std::size_t i = 0; i < n; ++i) sortedIndex_[fill[cellOfPoint_[i]]++] = std::uint32_t(i);
+  sortedPoint_.resize(n);
+#pragma omp parallel for schedule(static)
+  for (std::size_t k = 0; k < n; ++k) sortedPoint_[k] = points[sortedIndex_[k]];
 }
 
-void findNeighbours(const UniformGrid& grid, const std::vector<Vec3>& sources,
-                    const std::vector<Vec3>& queries, Real radius, NeighbourLists& lists) {
+void findNeighbours(const UniformGrid& grid, const std::vector<Vec3>& queries, Real radius, NeighbourLists& lists) {
   const std::size_t n = queries.size();
   const Real radius2 = radius * radius;
   lists.offset.assign(n + 1, 0);
@@ -62,8 +65,8 @@ void findNeighbours(const UniformGrid& grid, const std::vector<Vec3>& sources,
     for (std::size_t i = begin; i < end; ++i) {
       const Vec3 xi = queries[i];
       const std::size_t before = buffer.size();
-      grid.forEachCandidate(xi, [&](std::uint32_t j) {
-        if ((xi - sources[j]).squaredNorm() < radius2) buffer.push_back(j);
+      grid.forEachCandidate(xi, [&](std::uint32_t j, const Vec3& xj) {
+        if ((xi - xj).squaredNorm() < radius2) buffer.push_back(j);
       });
       lists.offset[i + 1] = std::uint32_t(buffer.size() - before);
     }

@@ -1,6 +1,9 @@
 #pragma once
-// Uniform grid with cell size = kernel support radius, built by a counting
-// sort, and compressed neighbour lists shared by every stage of a step.
+// Uniform grid built by a counting sort, and compressed neighbour lists
+// shared by every stage of a step. Cells are half the search radius wide and
+// a query scans 5 x 5 x 5 of them: 42 % fewer candidates than 3 x 3 x 3 cells
+// of the full radius (docs/performance.md).
+#include <algorithm>
 #include <cstdint>
 #include <vector>
 
@@ -10,28 +13,30 @@ namespace silt {
 
 class UniformGrid {
  public:
-  // Sorts the points into cells of a box [origin, origin + dims * cellSize).
-  // Points outside are clamped into the border cells (the domain removes them).
-  void build(const std::vector<Vec3>& points, const Vec3& origin, const Vec3& extent, Real cellSize);
+  // Sorts the points into cells of a box [origin, origin + extent), half the
+  // search radius wide. Points outside are clamped into the border cells.
+  void build(const std::vector<Vec3>& points, const Vec3& origin, const Vec3& extent, Real searchRadius);
 
-  // Calls f(j) for every point j in the 27 cells around x (a superset of the
-  // points within cellSize of x), in a fixed order.
+  // Calls f(j, x_j) for every point j in the cells around x (a superset of
+  // the points within the search radius of x), in a fixed order. Positions
+  // are read from a cell-ordered copy, so the scan streams through memory.
   template <typename F>
   void forEachCandidate(const Vec3& x, F&& f) const {
     const int cx = cellCoordinate(x[0], 0), cy = cellCoordinate(x[1], 1), cz = cellCoordinate(x[2], 2);
-    const int z0 = cz > 0 ? cz - 1 : 0, z1 = cz + 1 < dims_[2] ? cz + 1 : dims_[2] - 1;
-    const int y0 = cy > 0 ? cy - 1 : 0, y1 = cy + 1 < dims_[1] ? cy + 1 : dims_[1] - 1;
-    const int x0 = cx > 0 ? cx - 1 : 0, x1 = cx + 1 < dims_[0] ? cx + 1 : dims_[0] - 1;
+    const int z0 = std::max(cz - kReach, 0), z1 = std::min(cz + kReach, dims_[2] - 1);
+    const int y0 = std::max(cy - kReach, 0), y1 = std::min(cy + kReach, dims_[1] - 1);
+    const int x0 = std::max(cx - kReach, 0), x1 = std::min(cx + kReach, dims_[0] - 1);
     for (int z = z0; z <= z1; ++z)
       for (int y = y0; y <= y1; ++y) {
         const std::size_t row = (std::size_t(z) * dims_[1] + y) * dims_[0];
         const std::uint32_t begin = cellStart_[row + x0], end = cellStart_[row + x1 + 1];
-        for (std::uint32_t k = begin; k < end; ++k) f(sortedIndex_[k]);
+        for (std::uint32_t k = begin; k < end; ++k) f(sortedIndex_[k], sortedPoint_[k]);
       }
   }
 
   std::size_t cellCount() const { return cellStart_.empty() ? 0 : cellStart_.size() - 1; }
   Real cellSize() const { return cellSize_; }
+  static constexpr int kReach = 2;  // cells scanned on each side
 
   int cellCoordinate(Real value, int axis) const {
     int c = int((value - origin_[axis]) * invCellSize_);
@@ -45,6 +50,7 @@ class UniformGrid {
   std::vector<std::uint32_t> cellStart_;   // size cells + 1
   std::vector<std::uint32_t> sortedIndex_;  // point indices sorted by cell
   std::vector<std::uint32_t> cellOfPoint_;
+  std::vector<Vec3> sortedPoint_;  // points in cell order
 };
 
 // Neighbour lists in compressed-row form: the neighbours of query i are
@@ -59,11 +65,10 @@ struct NeighbourLists {
   std::size_t totalPairs() const { return index.size(); }
 };
 
-// For each query point, the source points within radius (a point itself
-// included when queries and sources are the same). Parallel over queries;
-// the result does not depend on the thread count.
-void findNeighbours(const UniformGrid& grid, const std::vector<Vec3>& sources,
-                    const std::vector<Vec3>& queries, Real radius, NeighbourLists& lists);
+// For each query point, the indices of the grid's points within radius (a
+// point itself included when the queries are the grid's points). Parallel
+// over queries; the result does not depend on the thread count.
+void findNeighbours(const UniformGrid& grid, const std::vector<Vec3>& queries, Real radius, NeighbourLists& lists);
 
 // A permutation that orders points along a Morton (Z-order) curve of grid
 // cells, for cache locality; ties keep the current order.

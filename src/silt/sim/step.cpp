@@ -83,10 +83,9 @@ void step(World& world, Real dt) {
   if (world.steps % std::uint64_t(p.reorderEvery) == 0)
     ps.permute(mortonOrder(ps.position, p.domainMin, p.supportRadius));
   world.grid.build(ps.position, p.domainMin, p.domainMax - p.domainMin, p.supportRadius);
-  findNeighbours(world.grid, ps.position, ps.position, p.supportRadius, world.fluidNeighbours);
-  findNeighbours(world.boundary.grid, world.boundary.position, ps.position, p.supportRadius,
-                 world.boundaryNeighbours);
-  findNeighbours(world.grid, ps.position, world.boundary.position, p.supportRadius, world.boundaryToFluid);
+  findNeighbours(world.grid, ps.position, p.supportRadius, world.fluidNeighbours);
+  findNeighbours(world.boundary.grid, ps.position, p.supportRadius, world.boundaryNeighbours);
+  findNeighbours(world.grid, world.boundary.position, p.supportRadius, world.boundaryToFluid);
   double t1 = omp_get_wtime();
   world.times.neighbours += t1 - t0;
 
