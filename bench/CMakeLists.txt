@@ -1,1 +1,2 @@
-
+add_executable(silt_microbench bench_neighbours.cpp)
+target_link_libraries(silt_microbench PRIVATE silt_core benchmark::benchmark)
