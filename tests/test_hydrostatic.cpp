@@ -1,7 +1,10 @@
 // Hydrostatic tank (validation.md sec. 5.1): after settling, p = rho_0 g d
 // below the top two smoothing lengths, density error under 1 %, no leak.
-// WCSPH keeps a small acoustic oscillation (a few % of p, period ~ 4H/c), so
-// the settled pressure is the mean over 11 samples in t = 1.0 .. 1.5 s.
+// The column starts at p = 0 and rings acoustically (period 4H/c, about
+// 0.05 s); by t = 1 s the net wall force swings by only +-2 % of the weight.
+// The settled pressure is the mean over 100 samples every 5 ms in
+// t = 1.0 .. 1.5 s, about ten acoustic periods, so the ringing averages out
+// instead of aliasing into the sample.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -11,14 +14,7 @@
 
 using namespace silt;
 
-// DISABLED: known defect, not a loosened gate. The tank does not settle: the
-// mean of p / (rho_0 g d) swings slowly between about 0.94 and 1.10 (period
-// about 1.3 s, t = 0.6 .. 2.4 s) with nu = 1e-6 and alpha = 0.02, and between
-// 0.3 and 1.7 with nu = 1e-3. So a 0.5 s average passes or fails by chance.
-// The suspects are the coupling of the Adami wall pressure on the side walls
-// with the fluid pressure, and too little damping (docs/validation.md).
-// Re-enable it once the mode is damped.
-TEST(Validation, DISABLED_HydrostaticTankSettlesToRhoGDepth) {
+TEST(Validation, HydrostaticTankSettlesToRhoGDepth) {
   World w = test::loadWorld("scenes/hydrostatic.json");
   const std::size_t initial = w.particles.size();
   const double dx = w.params.spacing, h = w.params.smoothingLength, g = 9.81, rho0 = 1000;
@@ -27,8 +23,8 @@ TEST(Validation, DISABLED_HydrostaticTankSettlesToRhoGDepth) {
   std::vector<int> count(layers, 0);
   double densityError = 0;
   std::size_t samples = 0;
-  for (int sample = 0; sample <= 10; ++sample) {
-    advanceTo(w, 1.0 + 0.05 * sample);
+  for (int sample = 1; sample <= 100; ++sample) {
+    advanceTo(w, 1.0 + 0.005 * sample);
     ASSERT_EQ(w.particles.size(), initial);
     const ParticleStore& ps = w.particles;
     double top = -1e9;
@@ -51,10 +47,13 @@ TEST(Validation, DISABLED_HydrostaticTankSettlesToRhoGDepth) {
     }
   }
   EXPECT_EQ(w.ledger.removedCount[0], 0u);
+  double worst = 0;
   for (int k = 0; k < layers; ++k) {
     ASSERT_GT(count[k], 0);
     const double depth = depthSum[k] / count[k], expected = rho0 * g * depth;
     EXPECT_NEAR(pressureSum[k] / count[k], expected, 0.03 * expected) << "layer at depth " << depth << " m";
+    worst = std::max(worst, std::abs(pressureSum[k] / count[k] / expected - 1));
   }
+  std::printf("hydrostatic: worst layer error %.2f %% over %d layers\n", 100 * worst, layers);
   EXPECT_LT(densityError / samples, 0.01);
 }
