@@ -57,3 +57,24 @@ TEST(NeighbourGrid, PointsOutsideTheGridAreStillFound) {
   findNeighbours(grid, points, Real(0.03), lists);
   EXPECT_EQ(lists.end(0) - lists.begin(0), 2u);
 }
+
+TEST(NeighbourGrid, TransposeEqualsTheReverseSearch) {
+  const std::vector<Vec3> fluid = randomPoints(2000, 3), walls = randomPoints(800, 5);
+  UniformGrid fluidGrid, wallGrid;
+  fluidGrid.build(fluid, Vec3::Zero(), Vec3::Constant(Real(0.3)), Real(0.03));
+  wallGrid.build(walls, Vec3::Zero(), Vec3::Constant(Real(0.3)), Real(0.03));
+  NeighbourLists fluidToWall, wallToFluid, transposed;
+  findNeighbours(wallGrid, fluid, Real(0.03), fluidToWall);
+  findNeighbours(fluidGrid, walls, Real(0.03), wallToFluid);
+  transposeNeighbours(fluidToWall, walls.size(), transposed);
+  ASSERT_EQ(transposed.offset, wallToFluid.offset);
+  for (std::size_t b = 0; b < walls.size(); ++b) {
+    std::vector<std::uint32_t> expected(wallToFluid.index.begin() + wallToFluid.begin(b),
+                                        wallToFluid.index.begin() + wallToFluid.end(b));
+    std::sort(expected.begin(), expected.end());
+    const std::vector<std::uint32_t> got(transposed.index.begin() + transposed.begin(b),
+                                         transposed.index.begin() + transposed.end(b));
+    ASSERT_EQ(got, expected) << "wall sample " << b;
+  }
+  EXPECT_GT(transposed.totalPairs(), 1000u);
+}

@@ -62,14 +62,26 @@ void findNeighbours(const UniformGrid& grid, const std::vector<Vec3>& queries, R
     chunkBegin[t] = begin;
     auto& buffer = lists.threadBuffers[t];
     buffer.clear();
+    const std::uint32_t* sortedIndex = grid.sortedIndex();
+    const Vec3* sortedPoint = grid.sortedPoint();
+    std::size_t used = 0;
     for (std::size_t i = begin; i < end; ++i) {
       const Vec3 xi = queries[i];
-      const std::size_t before = buffer.size();
-      grid.forEachCandidate(xi, [&](std::uint32_t j, const Vec3& xj) {
-        if ((xi - xj).squaredNorm() < radius2) buffer.push_back(j);
+      const std::size_t before = used;
+      grid.forEachCandidateRun(xi, [&](std::uint32_t first, std::uint32_t last) {
+        if (buffer.size() < used + (last - first)) buffer.resize(2 * (used + (last - first)) + 1024);
+        std::uint32_t* out = buffer.data() + used;
+        std::size_t count = 0;
+        // Branch-free compaction: write every candidate, keep those inside.
+        for (std::uint32_t k = first; k < last; ++k) {
+          out[count] = sortedIndex[k];
+          count += (xi - sortedPoint[k]).squaredNorm() < radius2;
+        }
+        used += count;
       });
-      lists.offset[i + 1] = std::uint32_t(buffer.size() - before);
+      lists.offset[i + 1] = std::uint32_t(used - before);
     }
+    buffer.resize(used);
   }
   for (std::size_t i = 0; i < n; ++i) lists.offset[i + 1] += lists.offset[i];
   lists.index.resize(lists.offset[n]);
@@ -81,6 +93,17 @@ void findNeighbours(const UniformGrid& grid, const std::vector<Vec3>& queries, R
       std::copy(buffer.begin(), buffer.end(), lists.index.begin() + lists.offset[chunkBegin[t]]);
     }
   }
+}
+
+void transposeNeighbours(const NeighbourLists& lists, std::size_t sourceCount, NeighbourLists& transposed) {
+  const std::size_t queries = lists.offset.empty() ? 0 : lists.offset.size() - 1;
+  transposed.offset.assign(sourceCount + 1, 0);
+  for (std::uint32_t j : lists.index) ++transposed.offset[j + 1];
+  for (std::size_t j = 0; j < sourceCount; ++j) transposed.offset[j + 1] += transposed.offset[j];
+  transposed.index.resize(lists.index.size());
+  std::vector<std::uint32_t> fill(transposed.offset.begin(), transposed.offset.end() - 1);
+  for (std::size_t i = 0; i < queries; ++i)
+    for (std::uint32_t k = lists.begin(i); k < lists.end(i); ++k) transposed.index[fill[lists.index[k]]++] = std::uint32_t(i);
 }
 
 namespace {

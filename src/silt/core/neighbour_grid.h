@@ -34,6 +34,23 @@ class UniformGrid {
       }
   }
 
+  // Calls f(begin, end) for each run of contiguous cells around x; the
+  // points of a run are sortedIndex(k), sortedPoint(k) for k in [begin, end).
+  template <typename F>
+  void forEachCandidateRun(const Vec3& x, F&& f) const {
+    const int cx = cellCoordinate(x[0], 0), cy = cellCoordinate(x[1], 1), cz = cellCoordinate(x[2], 2);
+    const int z0 = std::max(cz - kReach, 0), z1 = std::min(cz + kReach, dims_[2] - 1);
+    const int y0 = std::max(cy - kReach, 0), y1 = std::min(cy + kReach, dims_[1] - 1);
+    const int x0 = std::max(cx - kReach, 0), x1 = std::min(cx + kReach, dims_[0] - 1);
+    for (int z = z0; z <= z1; ++z)
+      for (int y = y0; y <= y1; ++y) {
+        const std::size_t row = (std::size_t(z) * dims_[1] + y) * dims_[0];
+        f(cellStart_[row + x0], cellStart_[row + x1 + 1]);
+      }
+  }
+  const std::uint32_t* sortedIndex() const { return sortedIndex_.data(); }
+  const Vec3* sortedPoint() const { return sortedPoint_.data(); }
+
   std::size_t cellCount() const { return cellStart_.empty() ? 0 : cellStart_.size() - 1; }
   Real cellSize() const { return cellSize_; }
   static constexpr int kReach = 2;  // cells scanned on each side
@@ -69,6 +86,11 @@ struct NeighbourLists {
 // point itself included when the queries are the grid's points). Parallel
 // over queries; the result does not depend on the thread count.
 void findNeighbours(const UniformGrid& grid, const std::vector<Vec3>& queries, Real radius, NeighbourLists& lists);
+
+// The transpose of lists whose entries index `sourceCount` points: for each
+// source, the queries that listed it, in increasing query order. Exact and
+// deterministic; cheaper than a second grid search when the lists are sparse.
+void transposeNeighbours(const NeighbourLists& lists, std::size_t sourceCount, NeighbourLists& transposed);
 
 // A permutation that orders points along a Morton (Z-order) curve of grid
 // cells, for cache locality; ties keep the current order.

@@ -85,7 +85,7 @@ void step(World& world, Real dt) {
   world.grid.build(ps.position, p.domainMin, p.domainMax - p.domainMin, p.supportRadius);
   findNeighbours(world.grid, ps.position, p.supportRadius, world.fluidNeighbours);
   findNeighbours(world.boundary.grid, ps.position, p.supportRadius, world.boundaryNeighbours);
-  findNeighbours(world.grid, world.boundary.position, p.supportRadius, world.boundaryToFluid);
+  transposeNeighbours(world.boundaryNeighbours, world.boundary.size(), world.boundaryToFluid);
   double t1 = omp_get_wtime();
   world.times.neighbours += t1 - t0;
 
