@@ -11,6 +11,7 @@ add_executable(silt_tests
   test_determinism.cpp
   test_hydrostatic.cpp
   test_dam_break.cpp
+  test_boundaries.cpp
 )
 target_link_libraries(silt_tests PRIVATE silt_core GTest::gtest)
 target_compile_definitions(silt_tests PRIVATE
