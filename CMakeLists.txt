@@ -39,6 +39,9 @@ add_library(silt_core STATIC
   src/silt/boundary/boundary_particles.cpp
   src/silt/boundary/mesh.cpp
   src/silt/boundary/sampling.cpp
+  src/silt/boundary/wall_friction.cpp
+  src/silt/granular/friction.cpp
+  src/silt/granular/rigid_clusters.cpp
   src/silt/scene/scene.cpp
   src/silt/scene/scene_parser.cpp
   src/silt/scene/fill.cpp

@@ -12,6 +12,7 @@ add_executable(silt_tests
   test_hydrostatic.cpp
   test_dam_break.cpp
   test_boundaries.cpp
+  test_granular.cpp
 )
 target_link_libraries(silt_tests PRIVATE silt_core GTest::gtest)
 target_compile_definitions(silt_tests PRIVATE

@@ -32,3 +32,15 @@ TEST(Determinism, OneAndTwoThreadsGiveIdenticalFrames) {
   for (std::size_t k = 0; k < one.size(); ++k) EXPECT_TRUE(one[k] == two[k]) << "frame " << k + 1 << " differs";
   EXPECT_NE(one.front(), one.back());  // the scene does move
 }
+
+// The granular stages (rigid test, union-find clusters, projection) too.
+TEST(Determinism, SandColumnIsIdenticalWithOneAndTwoThreads) {
+  auto run = [](int threads) {
+    omp_set_num_threads(threads);
+    World w = test::loadWorld("scenes/sand_column.json", {"simulation.reorderEvery=3"});
+    advanceTo(w, 0.15);
+    omp_set_num_threads(omp_get_num_procs());
+    return encodePly(collectFrame(w, 1));
+  };
+  EXPECT_TRUE(run(1) == run(2));
+}

@@ -85,10 +85,13 @@ TEST(Frames, PlyHasTheContractPropertiesInIdOrder) {
     at = found;
   }
   const std::size_t n = w.particles.size();
-  ASSERT_EQ(ply.size(), header.size() + n * 40);
+  std::size_t properties = 0;
+  for (std::size_t at = header.find("property"); at != std::string::npos; at = header.find("property", at + 1)) ++properties;
+  const std::size_t row = 4 * properties;  // every property is 4 bytes
+  ASSERT_EQ(ply.size(), header.size() + n * row);
   for (std::size_t k = 0; k < n; ++k) {
     std::int32_t id;
-    std::memcpy(&id, ply.data() + header.size() + k * 40 + 24, 4);
+    std::memcpy(&id, ply.data() + header.size() + k * row + 24, 4);
     ASSERT_EQ(id, std::int32_t(k));
   }
 }

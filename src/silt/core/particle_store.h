@@ -18,6 +18,8 @@ struct ParticleStore {
   std::vector<Real> pressure;
   std::vector<MaterialIndex> material;
   std::vector<ParticleId> id;
+  std::vector<std::uint8_t> rigid;     // sand that passed the rigid test this step (LD09 eq. 5)
+  std::vector<std::int32_t> cluster;   // rigid cluster index, -1 if none
 
   ParticleId nextId = 0;
 
@@ -28,7 +30,7 @@ struct ParticleStore {
   template <typename F>
   void forEachColumn(F&& f) {
     f(position); f(velocity); f(acceleration); f(mass);
-    f(density); f(pressure); f(material); f(id);
+    f(density); f(pressure); f(material); f(id); f(rigid); f(cluster);
   }
 
   // Appends one particle with a fresh stable id; derived columns start at zero.
@@ -41,6 +43,8 @@ struct ParticleStore {
     pressure.push_back(Real(0));
     material.push_back(mat);
     id.push_back(nextId);
+    rigid.push_back(0);
+    cluster.push_back(-1);
     return nextId++;
   }
 

@@ -24,6 +24,8 @@ Frame collectFrame(const World& world, int index) {
   FrameAttribute material{"material", 1, FrameAttribute::Type::Int32, {}, std::vector<std::int32_t>(n)};
   FrameAttribute density{"density", 1, FrameAttribute::Type::Float32, std::vector<float>(n), {}};
   FrameAttribute pressure{"pressure", 1, FrameAttribute::Type::Float32, std::vector<float>(n), {}};
+  FrameAttribute rigid{"rigid", 1, FrameAttribute::Type::Int32, {}, std::vector<std::int32_t>(n)};
+  FrameAttribute cluster{"cluster", 1, FrameAttribute::Type::Int32, {}, std::vector<std::int32_t>(n)};
   for (std::size_t k = 0; k < n; ++k) {
     const std::size_t i = order[k];
     for (int a = 0; a < 3; ++a) {
@@ -34,8 +36,11 @@ Frame collectFrame(const World& world, int index) {
     material.ints[k] = std::int32_t(ps.material[i]);
     density.floats[k] = float(ps.density[i]);
     pressure.floats[k] = float(ps.pressure[i]);
+    rigid.ints[k] = ps.rigid[i];
+    cluster.ints[k] = ps.cluster[i];
   }
-  f.attributes = {std::move(velocity), std::move(id), std::move(material), std::move(density), std::move(pressure)};
+  f.attributes = {std::move(velocity), std::move(id),    std::move(material), std::move(density),
+                  std::move(pressure), std::move(rigid), std::move(cluster)};
   return f;
 }
 

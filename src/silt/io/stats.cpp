@@ -43,6 +43,10 @@ nlohmann::ordered_json frameStats(const World& world, int frame, double wallSeco
   j["densityErrorMax"] = errorMax;
   j["kineticEnergy"] = kinetic;
   j["removed"] = removed;
+  std::uint64_t rigidCount = 0;
+  for (std::size_t i = 0; i < ps.size(); ++i) rigidCount += ps.rigid[i];
+  j["rigidParticles"] = rigidCount;
+  j["clusters"] = world.clusterCount;
   return j;
 }
 

@@ -44,7 +44,11 @@ OrderedJson sceneToJson(const Scene& scene) {
   j["domain"] = {{"min", vec(scene.domainMin)}, {"max", vec(scene.domainMax)}};
   OrderedJson materials = OrderedJson::object();
   for (const auto& m : scene.materials)
-    materials[m.name] = {{"type", m.type}, {"density", m.density}, {"viscosity", m.viscosity}};
+    if (m.type == "sand")
+      materials[m.name] = {{"type", m.type},           {"density", m.density},   {"viscosity", m.viscosity},
+                           {"frictionAngle", m.frictionAngle}, {"cohesion", m.cohesion}, {"clusterRange", m.clusterRange}};
+    else
+      materials[m.name] = {{"type", m.type}, {"density", m.density}, {"viscosity", m.viscosity}};
   j["materials"] = materials;
   OrderedJson bodies = OrderedJson::array();
   for (const auto& b : scene.bodies) {
@@ -83,6 +87,7 @@ OrderedJson sceneToJson(const Scene& scene) {
     writeShape(o, b.shape);
     if (b.shape.kind == ShapeSpec::Kind::Box) o["open"] = b.openFaces;
     o["friction"] = b.friction;
+    o["sandFriction"] = b.sandFriction;
     boundaries.push_back(o);
   }
   j["boundaries"] = boundaries;

@@ -16,6 +16,10 @@ struct MaterialSpec {
   std::string type = "fluid";
   double density = 1000;    // rest density, kg/m^3
   double viscosity = 1e-6;  // kinematic viscosity, m^2/s
+  // sand
+  double frictionAngle = 33;  // degrees: the Mohr-Coulomb angle, tau = p tan(angle) + c in simple shear
+  double cohesion = 0;        // Pa, Mohr-Coulomb shear cohesion c
+  double clusterRange = 0.9;  // h' as a fraction of the support radius h_s
 };
 
 // Scale, then rotate (degrees about x, then y, then z), then translate.
@@ -63,6 +67,7 @@ struct BoundarySpec {
   ShapeSpec shape;
   std::vector<std::string> openFaces;  // box faces left open: -x +x -y +y -z +z ("top" = +y)
   double friction = 0;                 // Akinci boundary viscosity coefficient sigma_b
+  double sandFriction = 0.6;           // Coulomb coefficient between sand and this wall
 };
 
 struct SimulationSpec {

@@ -259,9 +259,17 @@ Scene parseScene(const OrderedJson& document, const std::string& file) {
       ObjectReader mr = m.object(it.key());
       MaterialSpec spec;
       spec.name = it.key();
-      spec.type = mr.string("type", "fluid", {"fluid"});
+      spec.type = mr.string("type", "fluid", {"fluid", "sand"});
       spec.density = mr.requiredNumber("density", 1, 1e5, "in [1, 1e5] (kg/m^3)");
-      spec.viscosity = mr.number("viscosity", spec.viscosity, 0, 1e3, "in [0, 1e3] (m^2/s, kinematic)");
+      spec.viscosity = mr.number("viscosity", spec.type == "sand" ? 0.0 : spec.viscosity, 0, 1e3,
+                                 "in [0, 1e3] (m^2/s, kinematic)");
+      if (spec.type == "sand") {
+        spec.frictionAngle = mr.number("frictionAngle", spec.frictionAngle, 0, 80, "in [0, 80] (degrees)");
+        spec.cohesion = mr.number("cohesion", spec.cohesion, 0, 1e7, "in [0, 1e7] (Pa)");
+        spec.clusterRange = mr.number("clusterRange", spec.clusterRange, 0.3, 1, "in [0.3, 1] (fraction of h_s)");
+      } else {
+        spec.clusterRange = 0;
+      }
       mr.rejectUnknownKeys();
       scene.materials.push_back(spec);
     }
@@ -335,6 +343,7 @@ Scene parseScene(const OrderedJson& document, const std::string& file) {
         }
       }
       bs.friction = b.number("friction", bs.friction, 0, 100, "in [0, 100]");
+      bs.sandFriction = b.number("sandFriction", bs.sandFriction, 0, 10, "in [0, 10] (Coulomb coefficient)");
       b.rejectUnknownKeys();
       scene.boundaries.push_back(bs);
     }

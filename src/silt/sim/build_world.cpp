@@ -137,6 +137,12 @@ World buildWorld(const Scene& sceneIn) {
     mp.kinematicViscosity = Real(m.viscosity);
     mp.taitStiffness = Real(m.density * scene.simulation.speedOfSound * scene.simulation.speedOfSound / kTaitExponent);
     mp.particleMass = Real(m.density * dx * dx * dx);
+    mp.isSand = m.type == "sand";
+    const double tanAngle = std::tan(m.frictionAngle * kPi / 180);
+    mp.frictionCoefficient = mp.isSand ? Real(std::sqrt(3.0) * tanAngle) : Real(0);
+    mp.cohesion = mp.isSand ? Real(std::sqrt(3.0) * m.cohesion) : Real(0);
+    mp.clusterRange = Real(m.clusterRange * 2 * dx);
+    world.hasSand = world.hasSand || mp.isSand;
     world.materials.push_back(mp);
   }
 
@@ -146,6 +152,7 @@ World buildWorld(const Scene& sceneIn) {
       world.boundary.position.push_back(samples.points[k].cast<Real>());
       world.boundary.volume.push_back(Real(samples.volumes[k]));
       world.boundary.friction.push_back(Real(b.friction));
+      world.boundary.sandFriction.push_back(Real(b.sandFriction));
     }
   }
   finalizeBoundary(world.boundary, world.kernel, p.domainMin, p.domainMax - p.domainMin);

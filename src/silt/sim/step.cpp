@@ -5,6 +5,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "silt/boundary/wall_friction.h"
 #include "silt/fluid/density.h"
 #include "silt/fluid/forces.h"
 #include "silt/fluid/tait.h"
@@ -47,12 +48,24 @@ Extremes measureExtremes(const ParticleStore& particles) {
   throw SimulationError("the simulation blew up: non-finite values");
 }
 
+// Sand on the predicted velocities v* (physics.md sec. 4.4 and 7.1): wall
+// friction, the rigid test and frictional stress, then rigid clusters.
+void granularStages(World& world, Real dt) {
+  ParticleStore& ps = world.particles;
+  applyWallFriction(ps, world.boundary, world.boundaryNeighbours, world.kernel, world.materials, dt);
+  applyGranularFriction(ps, world.fluidNeighbours, world.kernel, world.materials, world.params.spacing, dt,
+                        world.granular);
+  world.clusterCount = findRigidClusters(ps, world.fluidNeighbours, world.materials, world.clusters);
+  projectRigidClusters(ps, world.clusterCount, Real(0.5) * world.params.spacing);
+}
+
 void integrate(World& world, Real dt) {
   ParticleStore& ps = world.particles;
   const std::size_t n = ps.size();
   // Symplectic Euler: velocity first, then position with the new velocity.
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < n; ++i) ps.velocity[i] += dt * ps.acceleration[i];
+  if (world.hasSand) granularStages(world, dt);
   if (world.params.xsph > 0)
     applyXsph(ps, world.fluidNeighbours, world.kernel, world.params.xsph, world.velocityCorrection);
 #pragma omp parallel for schedule(static)

@@ -9,6 +9,8 @@
 #include "silt/core/material.h"
 #include "silt/core/neighbour_grid.h"
 #include "silt/core/particle_store.h"
+#include "silt/granular/friction.h"
+#include "silt/granular/rigid_clusters.h"
 #include "silt/scene/emitters.h"
 #include "silt/scene/scene.h"
 
@@ -44,6 +46,7 @@ struct World {
   ParticleStore particles;
   BoundaryParticles boundary;
   std::vector<EmitterState> emitters;
+  bool hasSand = false;  // the granular stages run only then
   MassLedger ledger;
 
   double time = 0;
@@ -57,6 +60,9 @@ struct World {
   NeighbourLists fluidNeighbours, boundaryNeighbours, boundaryToFluid;
   std::vector<Vec3> velocityCorrection;
   std::vector<char> removeFlags;
+  GranularScratch granular;
+  ClusterScratch clusters;
+  int clusterCount = 0;
 };
 
 // Builds the initial state: lattice bodies, boundary samples, emitters.

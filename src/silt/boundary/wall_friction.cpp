@@ -1,0 +1,44 @@
+#include "silt/boundary/wall_friction.h"
+
+#include <cmath>
+
+namespace silt {
+
+void applyWallFriction(ParticleStore& particles, const BoundaryParticles& boundary,
+                       const NeighbourLists& boundaryNeighbours, const CubicSplineKernel& kernel,
+                       const std::vector<MaterialParams>& materials, Real dt) {
+  const std::size_t n = particles.size();
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
+    const MaterialParams& mi = materials[particles.material[i]];
+    if (!mi.isSand || boundaryNeighbours.begin(i) == boundaryNeighbours.end(i)) continue;
+    const Vec3 xi = particles.position[i];
+    const Real rho = particles.density[i], rho0 = mi.restDensity;
+    Vec3 away = Vec3::Zero(), wallAcceleration = Vec3::Zero();
+    Real frictionSum = 0, weightSum = 0;
+    for (std::uint32_t k = boundaryNeighbours.begin(i); k < boundaryNeighbours.end(i); ++k) {
+      const std::uint32_t b = boundaryNeighbours.index[k];
+      const Vec3 xib = xi - boundary.position[b];
+      const Real r = xib.norm();
+      const Vec3 gradW = kernel.gradient(xib, r);
+      away -= boundary.volume[b] * gradW;
+      wallAcceleration -= rho0 * boundary.volume[b] *
+                          (particles.pressure[i] / (rho * rho) + boundary.pressure[b] / (rho0 * rho0)) * gradW;
+      const Real w = kernel.value(r);
+      frictionSum += w * boundary.sandFriction[b];
+      weightSum += w;
+    }
+    const Real awayNorm = away.norm();
+    if (awayNorm <= 0 || weightSum <= 0) continue;
+    const Vec3 normal = away / awayNorm;
+    const Real normalAcceleration = std::max(Real(0), wallAcceleration.dot(normal));
+    Vec3& v = particles.velocity[i];
+    const Vec3 tangential = v - v.dot(normal) * normal;
+    const Real speed = tangential.norm();
+    if (speed <= 0) continue;
+    const Real loss = std::min(speed, (frictionSum / weightSum) * dt * normalAcceleration);
+    v -= (loss / speed) * tangential;
+  }
+}
+
+}  // namespace silt

@@ -1,0 +1,18 @@
+#pragma once
+#include <vector>
+
+#include "silt/boundary/boundary_particles.h"
+#include "silt/core/material.h"
+#include "silt/core/particle_store.h"
+
+namespace silt {
+
+// Coulomb friction of sand against walls (ZB05 sec. 6; physics.md sec. 4.3):
+// the tangential velocity loses min(|v_t|, mu_b dt a_n), with a_n the normal
+// part of the wall's pressure acceleration and n = -sum_b V_b grad W_ib / |.|.
+// Gathers per particle; fluid particles are untouched.
+void applyWallFriction(ParticleStore& particles, const BoundaryParticles& boundary,
+                       const NeighbourLists& boundaryNeighbours, const CubicSplineKernel& kernel,
+                       const std::vector<MaterialParams>& materials, Real dt);
+
+}  // namespace silt

@@ -1,0 +1,91 @@
+#include "silt/granular/friction.h"
+
+#include <cmath>
+
+namespace silt {
+namespace {
+Mat3 deviatoric(const Mat3& m) { return m - (m.trace() / Real(3)) * Mat3::Identity(); }
+}  // namespace
+
+Real shearStress(const Mat3& stress) { return deviatoric(stress).norm() / std::sqrt(Real(2)); }
+
+Mat3 frictionalStress(const Mat3& strainRate, Real pressure, Real frictionCoefficient, Real cohesion) {
+  const Mat3 shear = deviatoric(strainRate);
+  const Real magnitude = shear.norm();
+  if (magnitude < Real(1e-6)) return Mat3::Zero();
+  const Real yield = frictionCoefficient * std::max(pressure, Real(0)) + cohesion;  // Mohr-Coulomb
+  // ZB05 write -(...) D in their compression-positive convention; with
+  // silt's tension-positive stress (physics.md sec. 0.1) friction opposes
+  // shear like a viscous stress, hence the + sign.
+  return (yield * std::sqrt(Real(2) / Real(3)) / magnitude) * shear;
+}
+
+bool isRigid(const Mat3& strainRate, Real density, Real pressure, Real frictionCoefficient, Real cohesion,
+             Real spacing, Real dt) {
+  const Mat3 rigidStress = (density * spacing * spacing / dt) * strainRate;  // ZB05 sigma_r, tension positive
+  return std::sqrt(Real(3)) * shearStress(rigidStress) < frictionCoefficient * pressure + cohesion;  // LD09 eq. 5
+}
+
+void applyGranularFriction(ParticleStore& particles, const NeighbourLists& neighbours, const CubicSplineKernel& kernel,
+                           const std::vector<MaterialParams>& materials, Real spacing, Real dt, GranularScratch& scratch) {
+  const std::size_t n = particles.size();
+  scratch.stress.resize(n);
+  scratch.rigidStress.resize(n);
+  scratch.velocityChange.resize(n);
+  const Vec3* x = particles.position.data();
+  const Vec3* v = particles.velocity.data();
+  const Real* m = particles.mass.data();
+  const Real* rho = particles.density.data();
+  const MaterialIndex* mat = particles.material.data();
+
+  // Pass 1: strain rate, rigid test, frictional stress (gather).
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
+    const MaterialParams& mi = materials[mat[i]];
+    scratch.stress[i].setZero();
+    scratch.rigidStress[i].setZero();
+    particles.rigid[i] = 0;
+    if (!mi.isSand) continue;
+    Mat3 velocityGradient = Mat3::Zero();  // sum_j V_j (v_j - v_i) (x) grad_i W_ij
+    for (std::uint32_t k = neighbours.begin(i); k < neighbours.end(i); ++k) {
+      const std::uint32_t j = neighbours.index[k];
+      if (j == i || !materials[mat[j]].isSand) continue;
+      const Vec3 xij = x[i] - x[j];
+      velocityGradient += (m[j] / rho[j]) * (v[j] - v[i]) * kernel.gradient(xij, xij.norm()).transpose();
+    }
+    const Mat3 strainRate = Real(0.5) * (velocityGradient + velocityGradient.transpose());
+    scratch.rigidStress[i] = (rho[i] * spacing * spacing / dt) * strainRate;
+    if (isRigid(strainRate, rho[i], particles.pressure[i], mi.frictionCoefficient, mi.cohesion, spacing, dt)) {
+      particles.rigid[i] = 1;
+    } else {
+      scratch.stress[i] = frictionalStress(strainRate, particles.pressure[i], mi.frictionCoefficient, mi.cohesion);
+    }
+  }
+  // Pass 2: the divergence of the frictional stress on flowing sand (symmetric form, physics.md sec. 1.2).
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
+    Vec3 acceleration = Vec3::Zero();
+    if (materials[mat[i]].isSand && !particles.rigid[i]) {
+      const Mat3 termI = scratch.stress[i] / (rho[i] * rho[i]);
+      const Mat3 rigidTermI = scratch.rigidStress[i] / (rho[i] * rho[i]);
+      Vec3 rigidAcceleration = Vec3::Zero();
+      for (std::uint32_t k = neighbours.begin(i); k < neighbours.end(i); ++k) {
+        const std::uint32_t j = neighbours.index[k];
+        if (j == i || !materials[mat[j]].isSand) continue;
+        const Vec3 xij = x[i] - x[j];
+        const Vec3 gradW = kernel.gradient(xij, xij.norm());
+        acceleration += m[j] * (termI + scratch.stress[j] / (rho[j] * rho[j])) * gradW;
+        rigidAcceleration += m[j] * (rigidTermI + scratch.rigidStress[j] / (rho[j] * rho[j])) * gradW;
+      }
+      // Friction may slow the deformation but not reverse it: at most the
+      // acceleration of sigma_r, which cancels it in one step (physics.md sec. 4.4).
+      const Real limit = rigidAcceleration.norm(), magnitude = acceleration.norm();
+      if (magnitude > limit) acceleration *= limit / magnitude;
+    }
+    scratch.velocityChange[i] = dt * acceleration;
+  }
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) particles.velocity[i] += scratch.velocityChange[i];
+}
+
+}  // namespace silt

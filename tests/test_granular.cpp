@@ -1,0 +1,104 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "silt/granular/friction.h"
+#include "silt/granular/rigid_clusters.h"
+#include "silt/sim/step.h"
+#include "test_support.h"
+
+using namespace silt;
+
+// Simple shear v = (gamma y, 0, 0): D has D_xy = D_yx = gamma/2. The flowing
+// stress must sit exactly on the yield surface, sqrt(3) sigma_s = mu p + c
+// (physics.md decision 6), and oppose the shear (tension positive: sigma_xy > 0).
+TEST(GranularFriction, SimpleShearStressSitsOnTheYieldSurface) {
+  Mat3 strainRate = Mat3::Zero();
+  strainRate(0, 1) = strainRate(1, 0) = Real(0.5 * 3.0);
+  const Real mu = Real(std::sqrt(3.0) * std::tan(33 * kPi / 180)), p = 800, c = 50;
+  const Mat3 stress = frictionalStress(strainRate, p, mu, c);
+  EXPECT_NEAR(std::sqrt(3.0) * shearStress(stress), mu * p + c, 1e-3 * (mu * p + c));
+  EXPECT_GT(stress(0, 1), 0);
+  // In simple shear sigma_s is the shear stress itself: tau = p tan(33 deg) + c / sqrt(3) ... with c = sqrt(3) c_MC.
+  EXPECT_NEAR(stress(0, 1), (mu * p + c) / std::sqrt(3.0), 1e-3 * stress(0, 1));
+  // Rate independence: ten times the shear rate, the same stress.
+  const Mat3 faster = frictionalStress(Real(10) * strainRate, p, mu, c);
+  EXPECT_NEAR((faster - stress).norm(), 0, 1e-3 * stress.norm());
+  // Sand cannot carry tension: negative pressure leaves only cohesion.
+  EXPECT_NEAR(std::sqrt(3.0) * shearStress(frictionalStress(strainRate, -500, mu, c)), c, 1e-3 * c);
+}
+
+// LD09 eq. 5: rigid exactly while sqrt(3) sigma_s(sigma_r) < mu p + c.
+TEST(GranularFriction, RigidTestThreshold) {
+  const Real rho = 1600, dx = Real(0.005), dt = Real(1e-4), mu = 1, p = 1000;
+  // sqrt(3) sigma_s(sigma_r) = sqrt(3) rho dx^2/dt * gamma/2 for simple shear of rate gamma.
+  const Real critical = Real(2 * (mu * p) / (std::sqrt(3.0) * rho * dx * dx / dt));
+  Mat3 slow = Mat3::Zero(), fast = Mat3::Zero();
+  slow(0, 1) = slow(1, 0) = Real(0.5 * 0.99) * critical;
+  fast(0, 1) = fast(1, 0) = Real(0.5 * 1.01) * critical;
+  EXPECT_TRUE(isRigid(slow, rho, p, mu, 0, dx, dt));
+  EXPECT_FALSE(isRigid(fast, rho, p, mu, 0, dx, dt));
+  EXPECT_FALSE(isRigid(Mat3::Zero(), rho, 0, mu, 0, dx, dt));  // no confinement, no cohesion: never rigid
+}
+
+// The projection keeps a cluster's linear and angular momentum and leaves a rigid motion.
+TEST(RigidClusters, ProjectionConservesMomentumAndIsRigid) {
+  ParticleStore ps;
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<float> u(-1, 1);
+  for (int k = 0; k < 40; ++k) {
+    ps.add(Vec3(u(rng), u(rng), u(rng)) * Real(0.05), Vec3(u(rng), u(rng), u(rng)), Real(0.1 + 0.05 * (k % 3)), 0);
+    ps.cluster.back() = k < 25 ? 0 : 1;
+  }
+  auto momenta = [&](int c) {
+    Vec3d p = Vec3d::Zero(), l = Vec3d::Zero();
+    for (std::size_t i = 0; i < ps.size(); ++i)
+      if (ps.cluster[i] == c) {
+        p += ps.mass[i] * ps.velocity[i].cast<double>();
+        l += ps.mass[i] * ps.position[i].cast<double>().cross(ps.velocity[i].cast<double>());
+      }
+    return std::make_pair(p, l);
+  };
+  const auto before0 = momenta(0), before1 = momenta(1);
+  projectRigidClusters(ps, 2, Real(0.0025));
+  const auto after0 = momenta(0), after1 = momenta(1);
+  // The particles' own inertia (2/5 m r_p^2) takes a tiny share of L; r_p = 2.5 mm.
+  EXPECT_NEAR((after0.first - before0.first).norm(), 0, 1e-5);
+  EXPECT_NEAR((after1.first - before1.first).norm(), 0, 1e-5);
+  EXPECT_NEAR((after0.second - before0.second).norm(), 0, 2e-3 * before0.second.norm());
+  EXPECT_NEAR((after1.second - before1.second).norm(), 0, 2e-3 * before1.second.norm());
+  // Rigid: every pair distance is unchanged to first order, (v_i - v_j).(x_i - x_j) = 0.
+  for (std::size_t i = 0; i < 25; ++i)
+    for (std::size_t j = 0; j < 25; ++j)
+      EXPECT_NEAR((ps.velocity[i] - ps.velocity[j]).dot(ps.position[i] - ps.position[j]), 0, 1e-5);
+}
+
+// Dry granular column collapse, planar, aspect ratio a = H0/L0 = 2 (below
+// Lube et al. 2005's regime change at 2.3): runout (L - L0)/L0 = 1.2 a within
+// 15 %, the pile comes to rest, and the same column of water does not.
+TEST(Validation, DrySandColumnRunoutFollowsLube2005) {
+  auto runColumn = [](const std::string& material) {
+    World w = test::loadWorld("scenes/sand_column.json", {"materials.sand=" + material});
+    advanceTo(w, 1.5);
+    double front = 0, kinetic = 0;
+    for (std::size_t i = 0; i < w.particles.size(); ++i) {
+      front = std::max(front, double(w.particles.position[i][0]));
+      kinetic += 0.5 * w.particles.mass[i] * w.particles.velocity[i].squaredNorm();
+    }
+    return std::make_tuple(front + 0.5 * w.params.spacing, kinetic, w.ledger.removedCount[0]);
+  };
+  const double L0 = 0.05, a = 2;
+  const auto [sandFront, sandKinetic, sandRemoved] = runColumn(R"({"type":"sand","density":1600,"frictionAngle":33})");
+  const double runout = (sandFront - L0) / L0;
+  RecordProperty("runout", std::to_string(runout));
+  EXPECT_NEAR(runout, 1.2 * a, 0.15 * 1.2 * a);
+  // Potential energy released is ~ m g H0 / 4 = 1.2 kg * 9.81 * 0.025 = 0.3 J; at rest it is 1e-5 of that.
+  EXPECT_LT(sandKinetic, 3e-5);
+  EXPECT_EQ(sandRemoved, 0u);
+  // Water splashes over the far wall's top; what leaves is booked, not lost.
+  const auto [waterFront, waterKinetic, waterRemoved] = runColumn(R"({"type":"fluid","density":1000})");
+  EXPECT_GT(waterFront, 0.35) << "water must spread to the far wall (0.4 m)";
+  (void)waterKinetic;
+  (void)waterRemoved;
+}
