@@ -22,16 +22,9 @@ class UniformGrid {
   // are read from a cell-ordered copy, so the scan streams through memory.
   template <typename F>
   void forEachCandidate(const Vec3& x, F&& f) const {
-    const int cx = cellCoordinate(x[0], 0), cy = cellCoordinate(x[1], 1), cz = cellCoordinate(x[2], 2);
-    const int z0 = std::max(cz - kReach, 0), z1 = std::min(cz + kReach, dims_[2] - 1);
-    const int y0 = std::max(cy - kReach, 0), y1 = std::min(cy + kReach, dims_[1] - 1);
-    const int x0 = std::max(cx - kReach, 0), x1 = std::min(cx + kReach, dims_[0] - 1);
-    for (int z = z0; z <= z1; ++z)
-      for (int y = y0; y <= y1; ++y) {
-        const std::size_t row = (std::size_t(z) * dims_[1] + y) * dims_[0];
-        const std::uint32_t begin = cellStart_[row + x0], end = cellStart_[row + x1 + 1];
-        for (std::uint32_t k = begin; k < end; ++k) f(sortedIndex_[k], sortedPoint_[k]);
-      }
+    forEachCandidateRun(x, [&](std::uint32_t begin, std::uint32_t end) {
+      for (std::uint32_t k = begin; k < end; ++k) f(sortedIndex_[k], sortedPoint_[k]);
+    });
   }
 
   // Calls f(begin, end) for each run of contiguous cells around x; the

@@ -233,8 +233,8 @@ Scene parseScene(const OrderedJson& document, const std::string& file) {
     sim.expectedMaxSpeed = s.number("expectedMaxSpeed", sim.expectedMaxSpeed, 0, 1e4, ">= 0 (m/s; 0 = estimated)");
     sim.xsph = s.number("xsph", sim.xsph, 0, 1, "in [0, 1]");
     sim.artificialViscosity = s.number("artificialViscosity", sim.artificialViscosity, 0, 10, "in [0, 10] (alpha, BT07)");
-    sim.seed = s.integer("seed", sim.seed, 0, 2147483647, ">= 0");
-    sim.reorderEvery = s.integer("reorderEvery", sim.reorderEvery, 1, 1000000, ">= 1 (steps)");
+    sim.seed = s.integer("seed", sim.seed, 0, 2147483647, "in [0, 2147483647]");
+    sim.reorderEvery = s.integer("reorderEvery", sim.reorderEvery, 1, 1000000, "in [1, 1000000] (steps)");
     if (sim.minTimeStep > sim.maxTimeStep)
       fail(file, s.pathOf("minTimeStep"), std::to_string(sim.minTimeStep), "a value <= simulation.maxTimeStep");
     s.rejectUnknownKeys();
