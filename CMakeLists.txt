@@ -42,6 +42,7 @@ add_library(silt_core STATIC
   src/silt/boundary/wall_friction.cpp
   src/silt/granular/friction.cpp
   src/silt/granular/rigid_clusters.cpp
+  src/silt/porous/darcy.cpp
   src/silt/scene/scene.cpp
   src/silt/scene/scene_parser.cpp
   src/silt/scene/fill.cpp

@@ -1,5 +1,6 @@
 #pragma once
 #include "silt/core/types.h"
+#include "silt/porous/saturation_laws.h"
 
 namespace silt {
 
@@ -10,8 +11,9 @@ struct MaterialParams {
   Real taitStiffness;       // B = rho_0 c^2 / gamma (BT07), Pa
   Real particleMass;        // rho_0 dx^3, the mass of a freshly made particle
   bool isSand = false;
-  Real frictionCoefficient = 0;  // mu_f in sqrt(3) sigma_s = mu_f p + c: sqrt(3) tan(frictionAngle)
-  Real cohesion = 0;             // c in the same law: sqrt(3) x the Mohr-Coulomb shear cohesion, Pa
+  Real frictionCoefficient = 0;  // dry mu_f in sqrt(3) sigma_s = mu_f p + c: sqrt(3) tan(frictionAngle)
+  SaturationLaw law{0, 0, Real(0.4), 0};  // cohesions in the same law: sqrt(3) x Mohr-Coulomb c
+  Real porosity = 0, permeability = 0, capillaryPressure = 0;  // phi, K (m^2), k_p (Pa)
   Real clusterRange = 0;         // h', m: rigid particles closer than this join one cluster
 };
 

@@ -20,6 +20,11 @@ struct ParticleStore {
   std::vector<ParticleId> id;
   std::vector<std::uint8_t> rigid;     // sand that passed the rigid test this step (LD09 eq. 5)
   std::vector<std::int32_t> cluster;   // rigid cluster index, -1 if none
+  std::vector<Real> storedWater;          // water mass held in a sand particle's pores, kg
+  std::vector<Real> saturation;           // S = storedWater / (rho_w phi V)
+  std::vector<Real> cohesion;             // c(S), Pa (in the sqrt(3) sigma_s law)
+  std::vector<Real> frictionCoefficient;  // mu_f'(S)
+  std::vector<Real> viscosity;            // kinematic viscosity, m^2/s (mud: mu'(S)/rho_0 added)
 
   ParticleId nextId = 0;
 
@@ -31,6 +36,7 @@ struct ParticleStore {
   void forEachColumn(F&& f) {
     f(position); f(velocity); f(acceleration); f(mass);
     f(density); f(pressure); f(material); f(id); f(rigid); f(cluster);
+    f(storedWater); f(saturation); f(cohesion); f(frictionCoefficient); f(viscosity);
   }
 
   // Appends one particle with a fresh stable id; derived columns start at zero.
@@ -45,6 +51,11 @@ struct ParticleStore {
     id.push_back(nextId);
     rigid.push_back(0);
     cluster.push_back(-1);
+    storedWater.push_back(0);
+    saturation.push_back(0);
+    cohesion.push_back(0);
+    frictionCoefficient.push_back(0);
+    viscosity.push_back(0);
     return nextId++;
   }
 

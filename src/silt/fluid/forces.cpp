@@ -41,7 +41,7 @@ void computeFluidAccelerations(ParticleStore& particles, const NeighbourLists& n
       const Real deltaJ = rho[j] / m[j];
       pressureForce -= (pressureTermI + p[j] / (deltaJ * deltaJ)) * gradW;
       // Laplacian viscosity with the pair-mean kinematic viscosity.
-      const Real nu = Real(0.5) * (mi.kinematicViscosity + materials[mat[j]].kinematicViscosity);
+      const Real nu = Real(0.5) * (particles.viscosity[i] + particles.viscosity[j]);
       const Real vDotX = (vi - v[j]).dot(xij);
       viscous += (nu / deltaJ) * (vDotX / (r2 + epsilon)) * gradW;
       // Artificial viscosity on approaching pairs only (BT07 eq. 11):

@@ -55,10 +55,11 @@ void applyGranularFriction(ParticleStore& particles, const NeighbourLists& neigh
     }
     const Mat3 strainRate = Real(0.5) * (velocityGradient + velocityGradient.transpose());
     scratch.rigidStress[i] = (rho[i] * spacing * spacing / dt) * strainRate;
-    if (isRigid(strainRate, rho[i], particles.pressure[i], mi.frictionCoefficient, mi.cohesion, spacing, dt)) {
+    const Real mu = particles.frictionCoefficient[i], c = particles.cohesion[i];  // from S (porous/saturation_laws.h)
+    if (isRigid(strainRate, rho[i], particles.pressure[i], mu, c, spacing, dt)) {
       particles.rigid[i] = 1;
     } else {
-      scratch.stress[i] = frictionalStress(strainRate, particles.pressure[i], mi.frictionCoefficient, mi.cohesion);
+      scratch.stress[i] = frictionalStress(strainRate, particles.pressure[i], mu, c);
     }
   }
   // Pass 2: the divergence of the frictional stress on flowing sand (symmetric form, physics.md sec. 1.2).

@@ -1,6 +1,7 @@
 #include "silt/io/frame.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <numeric>
 #include <sstream>
@@ -26,6 +27,9 @@ Frame collectFrame(const World& world, int index) {
   FrameAttribute pressure{"pressure", 1, FrameAttribute::Type::Float32, std::vector<float>(n), {}};
   FrameAttribute rigid{"rigid", 1, FrameAttribute::Type::Int32, {}, std::vector<std::int32_t>(n)};
   FrameAttribute cluster{"cluster", 1, FrameAttribute::Type::Int32, {}, std::vector<std::int32_t>(n)};
+  FrameAttribute saturation{"saturation", 1, FrameAttribute::Type::Float32, std::vector<float>(n), {}};
+  FrameAttribute storedWater{"storedWater", 1, FrameAttribute::Type::Float32, std::vector<float>(n), {}};
+  FrameAttribute cohesion{"cohesion", 1, FrameAttribute::Type::Float32, std::vector<float>(n), {}};
   for (std::size_t k = 0; k < n; ++k) {
     const std::size_t i = order[k];
     for (int a = 0; a < 3; ++a) {
@@ -38,9 +42,13 @@ Frame collectFrame(const World& world, int index) {
     pressure.floats[k] = float(ps.pressure[i]);
     rigid.ints[k] = ps.rigid[i];
     cluster.ints[k] = ps.cluster[i];
+    saturation.floats[k] = float(ps.saturation[i]);
+    storedWater.floats[k] = float(ps.storedWater[i]);
+    cohesion.floats[k] = float(ps.cohesion[i] / std::sqrt(Real(3)));  // the Mohr-Coulomb c, Pa
   }
   f.attributes = {std::move(velocity), std::move(id),    std::move(material), std::move(density),
-                  std::move(pressure), std::move(rigid), std::move(cluster)};
+                  std::move(pressure), std::move(rigid), std::move(cluster), std::move(saturation),
+                  std::move(storedWater), std::move(cohesion)};
   return f;
 }
 

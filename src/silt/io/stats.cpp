@@ -47,6 +47,18 @@ nlohmann::ordered_json frameStats(const World& world, int frame, double wallSeco
   for (std::size_t i = 0; i < ps.size(); ++i) rigidCount += ps.rigid[i];
   j["rigidParticles"] = rigidCount;
   j["clusters"] = world.clusterCount;
+  // Water: free (fluid particles of the pore fluid's material) and stored in sand.
+  double stored = 0, sandSaturation = 0;
+  std::uint64_t sandCount = 0;
+  for (std::size_t i = 0; i < ps.size(); ++i)
+    if (world.materials[ps.material[i]].isSand) {
+      stored += ps.storedWater[i];
+      sandSaturation += ps.saturation[i];
+      ++sandCount;
+    }
+  const double freeWater = world.params.waterMaterial >= 0 ? mass[world.params.waterMaterial] : 0.0;
+  j["water"] = {{"free", freeWater}, {"stored", stored}, {"total", freeWater + stored}};
+  j["meanSandSaturation"] = sandCount ? sandSaturation / double(sandCount) : 0.0;
   return j;
 }
 

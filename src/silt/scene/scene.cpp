@@ -46,7 +46,11 @@ OrderedJson sceneToJson(const Scene& scene) {
   for (const auto& m : scene.materials)
     if (m.type == "sand")
       materials[m.name] = {{"type", m.type},           {"density", m.density},   {"viscosity", m.viscosity},
-                           {"frictionAngle", m.frictionAngle}, {"cohesion", m.cohesion}, {"clusterRange", m.clusterRange}};
+                           {"frictionAngle", m.frictionAngle}, {"cohesionDry", m.cohesionDry},
+                           {"cohesionWet", m.cohesionWet}, {"idealSaturation", m.idealSaturation},
+                           {"porosity", m.porosity}, {"permeability", m.permeability},
+                           {"capillaryPressure", m.capillaryPressure}, {"mudViscosity", m.mudViscosity},
+                           {"clusterRange", m.clusterRange}};
     else
       materials[m.name] = {{"type", m.type}, {"density", m.density}, {"viscosity", m.viscosity}};
   j["materials"] = materials;
@@ -56,6 +60,7 @@ OrderedJson sceneToJson(const Scene& scene) {
     o["material"] = scene.materials[b.material].name;
     writeShape(o, b.shape);
     o["velocity"] = vec(b.velocity);
+    if (scene.materials[b.material].type == "sand") o["saturation"] = b.saturation;
     bodies.push_back(o);
   }
   j["bodies"] = bodies;

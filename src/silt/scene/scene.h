@@ -18,7 +18,13 @@ struct MaterialSpec {
   double viscosity = 1e-6;  // kinematic viscosity, m^2/s
   // sand
   double frictionAngle = 33;  // degrees: the Mohr-Coulomb angle, tau = p tan(angle) + c in simple shear
-  double cohesion = 0;        // Pa, Mohr-Coulomb shear cohesion c
+  double cohesionDry = 0;       // Pa, Mohr-Coulomb shear cohesion c of dry sand
+  double cohesionWet = 0;       // Pa, c at the ideal saturation
+  double idealSaturation = 0.4; // S', where cohesion peaks
+  double porosity = 0.4;        // phi
+  double permeability = 1e-10;  // K, m^2
+  double capillaryPressure = 4000;  // k_p, Pa: drives water from wet to dry sand
+  double mudViscosity = 5;      // mu, Pa s: mixture viscosity at full saturation
   double clusterRange = 0.9;  // h' as a fraction of the support radius h_s
 };
 
@@ -46,6 +52,7 @@ struct BodySpec {
   MaterialIndex material = 0;
   ShapeSpec shape;
   Vec3d velocity{0, 0, 0};
+  double saturation = 0;  // sand bodies: initial saturation S
 };
 
 struct EmitterSpec {

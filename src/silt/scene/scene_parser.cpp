@@ -265,7 +265,13 @@ Scene parseScene(const OrderedJson& document, const std::string& file) {
                                  "in [0, 1e3] (m^2/s, kinematic)");
       if (spec.type == "sand") {
         spec.frictionAngle = mr.number("frictionAngle", spec.frictionAngle, 0, 80, "in [0, 80] (degrees)");
-        spec.cohesion = mr.number("cohesion", spec.cohesion, 0, 1e7, "in [0, 1e7] (Pa)");
+        spec.cohesionDry = mr.number("cohesionDry", spec.cohesionDry, 0, 1e7, "in [0, 1e7] (Pa)");
+        spec.cohesionWet = mr.number("cohesionWet", spec.cohesionWet, 0, 1e7, "in [0, 1e7] (Pa)");
+        spec.idealSaturation = mr.number("idealSaturation", spec.idealSaturation, 0.01, 0.99, "in [0.01, 0.99]");
+        spec.porosity = mr.number("porosity", spec.porosity, 0.01, 0.95, "in [0.01, 0.95]");
+        spec.permeability = mr.number("permeability", spec.permeability, 1e-20, 1e-3, "in [1e-20, 1e-3] (m^2)");
+        spec.capillaryPressure = mr.number("capillaryPressure", spec.capillaryPressure, 0, 1e8, "in [0, 1e8] (Pa)");
+        spec.mudViscosity = mr.number("mudViscosity", spec.mudViscosity, 0, 1e5, "in [0, 1e5] (Pa s)");
         spec.clusterRange = mr.number("clusterRange", spec.clusterRange, 0.3, 1, "in [0.3, 1] (fraction of h_s)");
       } else {
         spec.clusterRange = 0;
@@ -284,6 +290,11 @@ Scene parseScene(const OrderedJson& document, const std::string& file) {
       body.material = readMaterialName(b, scene.materials);
       body.shape = readShape(b, false);
       body.velocity = b.vec3("velocity", body.velocity);
+      if (b.has("saturation")) {
+        if (scene.materials[body.material].type != "sand")
+          fail(file, b.pathOf("saturation"), describe(b.raw("saturation")), "a saturation only on a sand body");
+        body.saturation = b.number("saturation", 0, 0, 1, "in [0, 1]");
+      }
       b.rejectUnknownKeys();
       scene.bodies.push_back(body);
     }

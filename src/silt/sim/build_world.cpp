@@ -105,6 +105,19 @@ World buildWorld(const Scene& sceneIn) {
   world.ledger.removedMass.assign(materialCount, 0);
   world.ledger.initialMass.assign(materialCount, 0);
 
+  // The pore fluid is the scene's first fluid material (water if none).
+  p.waterDensity = 1000;
+  p.waterViscosity = Real(1e-3);
+  p.waterMaterial = -1;
+  for (std::size_t k = 0; k < scene.materials.size(); ++k)
+    if (const MaterialSpec& m = scene.materials[k]; m.type == "fluid") {
+      p.waterMaterial = int(k);
+      p.waterDensity = Real(m.density);
+      p.waterViscosity = Real(std::max(1e-6, m.density * m.viscosity));
+      break;
+    }
+  p.bulkVolume = Real(dx * dx * dx);
+
   // Bodies, as lattices; the points outside the domain are dropped here, and
   // the points inside count as the initial mass.
   for (std::size_t k = 0; k < scene.bodies.size(); ++k) {
@@ -113,8 +126,12 @@ World buildWorld(const Scene& sceneIn) {
     std::size_t added = 0;
     for (const Vec3d& x : sampleBody(body.shape, dx)) {
       if ((x.array() < scene.domainMin.array()).any() || (x.array() > scene.domainMax.array()).any()) continue;
-      world.particles.add(x.cast<Real>(), body.velocity.cast<Real>(), Real(mass), body.material);
-      world.ledger.initialMass[body.material] += Real(mass);
+      const MaterialSpec& spec = scene.materials[body.material];
+      const Real stored = Real(body.saturation * p.waterDensity * spec.porosity * dx * dx * dx);
+      world.particles.add(x.cast<Real>(), body.velocity.cast<Real>(), Real(mass) + stored, body.material);
+      world.particles.storedWater.back() = stored;
+      world.ledger.initialMass[body.material] += Real(mass) + stored;
+      world.ledger.initialStoredWater += stored;
       ++added;
     }
     if (added == 0)
@@ -140,7 +157,13 @@ World buildWorld(const Scene& sceneIn) {
     mp.isSand = m.type == "sand";
     const double tanAngle = std::tan(m.frictionAngle * kPi / 180);
     mp.frictionCoefficient = mp.isSand ? Real(std::sqrt(3.0) * tanAngle) : Real(0);
-    mp.cohesion = mp.isSand ? Real(std::sqrt(3.0) * m.cohesion) : Real(0);
+    if (mp.isSand) {
+      mp.law = SaturationLaw{Real(std::sqrt(3.0) * m.cohesionDry), Real(std::sqrt(3.0) * m.cohesionWet),
+                             Real(m.idealSaturation), Real(m.mudViscosity)};
+      mp.porosity = Real(m.porosity);
+      mp.permeability = Real(m.permeability);
+      mp.capillaryPressure = Real(m.capillaryPressure);
+    }
     mp.clusterRange = Real(m.clusterRange * 2 * dx);
     world.hasSand = world.hasSand || mp.isSand;
     world.materials.push_back(mp);

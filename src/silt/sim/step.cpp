@@ -15,6 +15,10 @@
 namespace silt {
 namespace {
 
+DarcyParams darcyParams(const SimulationParams& p) {
+  return {p.waterDensity, p.waterViscosity, p.gravity, p.bulkVolume, p.smoothingLength};
+}
+
 struct Extremes {
   Real maxSpeed2 = 0, maxAcceleration2 = 0;
   bool finite = true;
@@ -84,6 +88,12 @@ Real chooseTimeStep(const World& world) {
   if (e.maxAcceleration2 > 0) dt = std::min(dt, Real(0.25) * std::sqrt(h / std::sqrt(e.maxAcceleration2)));
   Real maxViscosity = 0;
   for (const auto& m : world.materials) maxViscosity = std::max(maxViscosity, m.kinematicViscosity);
+  if (world.hasSand) {
+    // Mud viscosity is per particle; the porous diffusion has its own limit (physics.md sec. 6.3).
+    for (const auto& m : world.materials)
+      if (m.isSand) maxViscosity = std::max(maxViscosity, m.kinematicViscosity + m.law.mudViscosity / m.restDensity);
+    dt = std::min(dt, porousTimeStepLimit(world.materials, darcyParams(p)));
+  }
   if (maxViscosity > 0) dt = std::min(dt, Real(0.125) * h * h / maxViscosity);
   return dt;
 }
@@ -102,6 +112,9 @@ void step(World& world, Real dt) {
   double t1 = omp_get_wtime();
   world.times.neighbours += t1 - t0;
 
+  if (world.hasSand)
+    diffuseStoredWater(ps, world.fluidNeighbours, world.kernel, world.materials, darcyParams(p), dt, world.porous);
+  updateMaterialLaws(ps, world.materials, p.waterDensity, p.bulkVolume);
   computeDensity(ps, world.fluidNeighbours, world.boundary, world.boundaryNeighbours, world.kernel, world.materials);
   computePressure(ps, world.materials);
   extrapolateBoundaryPressure(world.boundary, ps.position, ps.density, ps.pressure, world.boundaryToFluid,

@@ -11,6 +11,7 @@
 #include "silt/core/particle_store.h"
 #include "silt/granular/friction.h"
 #include "silt/granular/rigid_clusters.h"
+#include "silt/porous/darcy.h"
 #include "silt/scene/emitters.h"
 #include "silt/scene/scene.h"
 
@@ -25,12 +26,16 @@ struct SimulationParams {
   Real cfl, maxTimeStep, minTimeStep, xsph, artificialViscosity;
   int reorderEvery;
   Vec3 domainMin, domainMax;
+  Real waterDensity, waterViscosity;  // the pore fluid: rho_w, mu_w (dynamic)
+  int waterMaterial = -1;             // its material index, -1 if the scene has no fluid
+  Real bulkVolume;                    // V = dx^3, a sand particle's bulk volume
 };
 
 // What entered and left the world, per material, for the mass balance.
 struct MassLedger {
   std::vector<std::uint64_t> emittedCount, removedCount;
   std::vector<double> emittedMass, removedMass, initialMass;
+  double initialStoredWater = 0;  // water in the sand at t = 0 (part of initialMass of the sand)
 };
 
 struct StageTimes {
@@ -62,6 +67,7 @@ struct World {
   std::vector<char> removeFlags;
   GranularScratch granular;
   ClusterScratch clusters;
+  PorousScratch porous;
   int clusterCount = 0;
 };
 

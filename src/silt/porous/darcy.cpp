@@ -1,0 +1,107 @@
+#include "silt/porous/darcy.h"
+
+#include <cmath>
+#include <limits>
+
+namespace silt {
+
+void updateMaterialLaws(ParticleStore& particles, const std::vector<MaterialParams>& materials, Real waterDensity,
+                        Real bulkVolume) {
+  const std::size_t n = particles.size();
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
+    const MaterialParams& m = materials[particles.material[i]];
+    if (!m.isSand) {
+      particles.saturation[i] = 0;
+      particles.cohesion[i] = 0;
+      particles.frictionCoefficient[i] = 0;
+      particles.viscosity[i] = m.kinematicViscosity;
+      continue;
+    }
+    const Real s = particles.storedWater[i] / (waterDensity * m.porosity * bulkVolume);
+    particles.saturation[i] = s;
+    particles.cohesion[i] = m.law.cohesion(s);
+    particles.frictionCoefficient[i] = m.frictionCoefficient * m.law.frictionFactor(s);
+    // Mud: the mixture's dynamic viscosity mu'(S) as a kinematic one, plus the sand's own.
+    particles.viscosity[i] = m.kinematicViscosity + m.law.mixtureViscosity(s) / m.restDensity;
+  }
+}
+
+void diffuseStoredWater(ParticleStore& particles, const NeighbourLists& neighbours, const CubicSplineKernel& kernel,
+                        const std::vector<MaterialParams>& materials, const DarcyParams& params, Real dt,
+                        PorousScratch& scratch) {
+  const std::size_t n = particles.size();
+  scratch.potential.resize(n);
+  scratch.outflow.resize(n);
+  scratch.limiter.resize(n);
+  scratch.change.resize(n);
+  const Vec3* x = particles.position.data();
+  const MaterialIndex* mat = particles.material.data();
+  const Real epsilon = Real(0.01) * params.smoothingLength * params.smoothingLength;
+  const Real v2 = params.bulkVolume * params.bulkVolume;
+  // Hydraulic potential (physics.md sec. 6.2): capillary-like k_p S, gravity folded in.
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
+    const MaterialParams& m = materials[mat[i]];
+    scratch.potential[i] =
+        m.isSand ? m.capillaryPressure * particles.saturation[i] - params.waterDensity * params.gravity.dot(x[i]) : 0;
+  }
+  // Q_ij, the same expression from either side with the sign flipped.
+  auto pairFlux = [&](std::size_t i, std::uint32_t j) -> Real {
+    const MaterialParams &mi = materials[mat[i]], &mj = materials[mat[j]];
+    const Vec3 xij = x[i] - x[j];
+    const Real r2 = xij.squaredNorm();
+    const Real xDotGrad = xij.dot(kernel.gradient(xij, std::sqrt(r2)));
+    const Real permeability = 2 * mi.permeability * mj.permeability / (mi.permeability + mj.permeability);
+    const Real dPhi = scratch.potential[i] - scratch.potential[j];
+    const Real donorSaturation = dPhi > 0 ? particles.saturation[i] : particles.saturation[j];
+    const Real relative = std::min(Real(1), std::max(Real(0), donorSaturation));
+    return -params.waterDensity * 2 * permeability * relative / params.waterViscosity * dPhi * v2 * xDotGrad /
+           (r2 + epsilon);
+  };
+  auto isPorousPair = [&](std::size_t i, std::uint32_t j) { return j != i && materials[mat[j]].isSand; };
+  // Pass 1: outflow and the positivity limiter of each donor.
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
+    Real out = 0;
+    if (materials[mat[i]].isSand)
+      for (std::uint32_t k = neighbours.begin(i); k < neighbours.end(i); ++k) {
+        const std::uint32_t j = neighbours.index[k];
+        if (isPorousPair(i, j)) out += std::max(Real(0), pairFlux(i, j));
+      }
+    scratch.outflow[i] = out;
+    scratch.limiter[i] = out * dt > particles.storedWater[i] ? particles.storedWater[i] / (out * dt) : Real(1);
+  }
+  // Pass 2: the limited, antisymmetric exchange (gather).
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
+    Real net = 0;
+    if (materials[mat[i]].isSand)
+      for (std::uint32_t k = neighbours.begin(i); k < neighbours.end(i); ++k) {
+        const std::uint32_t j = neighbours.index[k];
+        if (!isPorousPair(i, j)) continue;
+        const Real q = pairFlux(i, j);
+        net += q > 0 ? scratch.limiter[i] * q : scratch.limiter[j] * q;
+      }
+    scratch.change[i] = -dt * net;
+  }
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!materials[mat[i]].isSand) continue;
+    const Real stored = std::max(Real(0), particles.storedWater[i] + scratch.change[i]);
+    particles.mass[i] += stored - particles.storedWater[i];  // the particle's mass includes its water
+    particles.storedWater[i] = stored;
+  }
+}
+
+Real porousTimeStepLimit(const std::vector<MaterialParams>& materials, const DarcyParams& params) {
+  Real limit = std::numeric_limits<Real>::infinity();
+  for (const auto& m : materials) {
+    if (!m.isSand || m.capillaryPressure <= 0) continue;
+    const Real diffusivity = m.permeability * m.capillaryPressure / (params.waterViscosity * m.porosity);
+    limit = std::min(limit, Real(0.5) * params.smoothingLength * params.smoothingLength / (3 * diffusivity));
+  }
+  return limit;
+}
+
+}  // namespace silt

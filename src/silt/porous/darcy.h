@@ -1,0 +1,45 @@
+#pragma once
+// Water moving between sand particles by Darcy flow (LAD08 as reconstructed,
+// physics.md sec. 6.2-6.3): pairwise, antisymmetric, positivity-limited, so
+// the stored water is conserved to rounding and never negative.
+#include <vector>
+
+#include "silt/core/kernel.h"
+#include "silt/core/material.h"
+#include "silt/core/neighbour_grid.h"
+#include "silt/core/particle_store.h"
+
+namespace silt {
+
+struct PorousScratch {
+  std::vector<Real> potential;   // Phi_i = k_p S_i - rho_w g . x_i
+  std::vector<Real> outflow;     // sum of the positive pair fluxes
+  std::vector<Real> limiter;     // alpha_i = min(1, m_f / (dt Out_i))
+  std::vector<Real> change;
+};
+
+struct DarcyParams {
+  Real waterDensity;        // rho_w
+  Real waterViscosity;      // mu_w, dynamic (Pa s)
+  Vec3 gravity;
+  Real bulkVolume;          // V_i = dx^3
+  Real smoothingLength;
+};
+
+// Pair flux (kg/s, i -> j): Q_ij = -rho_w (2 Kbar k_r,up / mu_w)(Phi_i - Phi_j) V_i V_j
+// (x_ij . grad W)/(r^2 + 0.01 h^2), Kbar the harmonic mean, k_r,up = min(1, S_donor).
+// Updates storedWater, saturation and mass of sand particles over dt.
+void diffuseStoredWater(ParticleStore& particles, const NeighbourLists& neighbours, const CubicSplineKernel& kernel,
+                        const std::vector<MaterialParams>& materials, const DarcyParams& params, Real dt,
+                        PorousScratch& scratch);
+
+// Saturation S = m_f / (rho_w phi V); also recomputes the per-particle
+// material columns (cohesion, friction coefficient, viscosity) from S.
+void updateMaterialLaws(ParticleStore& particles, const std::vector<MaterialParams>& materials, Real waterDensity,
+                        Real bulkVolume);
+
+// The largest stable porous time step, 0.5 h^2 / (3 D), D = K k_p / (mu_w phi);
+// infinity without sand.
+Real porousTimeStepLimit(const std::vector<MaterialParams>& materials, const DarcyParams& params);
+
+}  // namespace silt
