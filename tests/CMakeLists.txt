@@ -13,6 +13,7 @@ add_executable(silt_tests
   test_dam_break.cpp
   test_boundaries.cpp
   test_granular.cpp
+  test_porous.cpp
 )
 target_link_libraries(silt_tests PRIVATE silt_core GTest::gtest)
 target_compile_definitions(silt_tests PRIVATE

@@ -20,7 +20,7 @@ struct ParticleStore {
   std::vector<ParticleId> id;
   std::vector<std::uint8_t> rigid;     // sand that passed the rigid test this step (LD09 eq. 5)
   std::vector<std::int32_t> cluster;   // rigid cluster index, -1 if none
-  std::vector<Real> storedWater;          // water mass held in a sand particle's pores, kg
+  std::vector<double> storedWater;        // water mass in a sand particle's pores, kg (double: conserved to 1e-9)
   std::vector<Real> saturation;           // S = storedWater / (rho_w phi V)
   std::vector<Real> cohesion;             // c(S), Pa (in the sqrt(3) sigma_s law)
   std::vector<Real> frictionCoefficient;  // mu_f'(S)

@@ -18,7 +18,7 @@ void updateMaterialLaws(ParticleStore& particles, const std::vector<MaterialPara
       particles.viscosity[i] = m.kinematicViscosity;
       continue;
     }
-    const Real s = particles.storedWater[i] / (waterDensity * m.porosity * bulkVolume);
+    const Real s = Real(particles.storedWater[i] / (double(waterDensity) * m.porosity * bulkVolume));
     particles.saturation[i] = s;
     particles.cohesion[i] = m.law.cohesion(s);
     particles.frictionCoefficient[i] = m.frictionCoefficient * m.law.frictionFactor(s);
@@ -70,26 +70,27 @@ void diffuseStoredWater(ParticleStore& particles, const NeighbourLists& neighbou
         if (isPorousPair(i, j)) out += std::max(Real(0), pairFlux(i, j));
       }
     scratch.outflow[i] = out;
-    scratch.limiter[i] = out * dt > particles.storedWater[i] ? particles.storedWater[i] / (out * dt) : Real(1);
+    const double available = particles.storedWater[i];
+    scratch.limiter[i] = double(out) * dt > available ? Real(available / (double(out) * dt)) : Real(1);
   }
   // Pass 2: the limited, antisymmetric exchange (gather).
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < n; ++i) {
-    Real net = 0;
+    double net = 0;
     if (materials[mat[i]].isSand)
       for (std::uint32_t k = neighbours.begin(i); k < neighbours.end(i); ++k) {
         const std::uint32_t j = neighbours.index[k];
         if (!isPorousPair(i, j)) continue;
         const Real q = pairFlux(i, j);
-        net += q > 0 ? scratch.limiter[i] * q : scratch.limiter[j] * q;
+        net += double(q > 0 ? scratch.limiter[i] * q : scratch.limiter[j] * q);
       }
-    scratch.change[i] = -dt * net;
+    scratch.change[i] = -double(dt) * net;
   }
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < n; ++i) {
     if (!materials[mat[i]].isSand) continue;
-    const Real stored = std::max(Real(0), particles.storedWater[i] + scratch.change[i]);
-    particles.mass[i] += stored - particles.storedWater[i];  // the particle's mass includes its water
+    const double stored = std::max(0.0, particles.storedWater[i] + scratch.change[i]);
+    particles.mass[i] += Real(stored - particles.storedWater[i]);  // the particle's mass includes its water
     particles.storedWater[i] = stored;
   }
 }

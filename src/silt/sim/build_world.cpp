@@ -127,10 +127,10 @@ World buildWorld(const Scene& sceneIn) {
     for (const Vec3d& x : sampleBody(body.shape, dx)) {
       if ((x.array() < scene.domainMin.array()).any() || (x.array() > scene.domainMax.array()).any()) continue;
       const MaterialSpec& spec = scene.materials[body.material];
-      const Real stored = Real(body.saturation * p.waterDensity * spec.porosity * dx * dx * dx);
-      world.particles.add(x.cast<Real>(), body.velocity.cast<Real>(), Real(mass) + stored, body.material);
+      const double stored = body.saturation * p.waterDensity * spec.porosity * dx * dx * dx;
+      world.particles.add(x.cast<Real>(), body.velocity.cast<Real>(), Real(mass + stored), body.material);
       world.particles.storedWater.back() = stored;
-      world.ledger.initialMass[body.material] += Real(mass) + stored;
+      world.ledger.initialMass[body.material] += Real(mass + stored);
       world.ledger.initialStoredWater += stored;
       ++added;
     }
