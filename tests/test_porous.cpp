@@ -65,3 +65,55 @@ TEST(Validation, WettingFrontAdvancesAsSqrtT) {
   std::printf("wetting front: L ~ t^%.3f, L(1.6 s) = %.1f mm\n", exponent, 1e3 * std::exp(logL.back()));
   EXPECT_NEAR(exponent, 0.5, 0.05);
 }
+
+// Water resting on a dry sand bed soaks in. Free + stored water is conserved
+// to 1e-9 relative at every frame; the sand takes up water; S stays in [0, 1];
+// the absorbed water's momentum goes into the sand (no energy appears).
+TEST(Validation, WaterSoaksIntoDrySandConservingMass) {
+  World w = test::loadWorld("tests/data/soak.json");
+  auto waterTotals = [&]() {
+    double freeWater = 0, stored = 0;
+    for (std::size_t i = 0; i < w.particles.size(); ++i) {
+      if (int(w.particles.material[i]) == w.params.waterMaterial) freeWater += w.particles.mass[i];
+      stored += w.particles.storedWater[i];
+    }
+    return std::make_pair(freeWater, stored);
+  };
+  const auto [free0, stored0] = waterTotals();
+  ASSERT_EQ(stored0, 0.0);
+  for (int frame = 1; frame <= 6; ++frame) {
+    advanceTo(w, 0.05 * frame);
+    const auto [freeWater, stored] = waterTotals();
+    EXPECT_NEAR(freeWater + stored, free0, 1e-9 * free0) << "t = " << w.time;
+    for (std::size_t i = 0; i < w.particles.size(); ++i) {
+      ASSERT_GE(w.particles.saturation[i], 0);
+      ASSERT_LE(w.particles.saturation[i], 1.0 + 1e-6);
+    }
+  }
+  const auto [freeWater, stored] = waterTotals();
+  // k_abs = 40/s on the contact layer: a sizeable share is in the sand after 0.3 s.
+  EXPECT_GT(stored, 0.15 * free0);
+  EXPECT_LT(stored, free0);
+  EXPECT_EQ(w.ledger.removedCount[0] + w.ledger.removedCount[1], 0u);
+}
+
+// With a high minimum mass, soaking water particles are soon absorbed whole:
+// they are removed, their rest is in the sand, and the total still holds.
+TEST(Validation, WholeAbsorbedParticlesKeepTheWaterTotal) {
+  World w = test::loadWorld("tests/data/soak.json", {"simulation.minFluidMass=0.9"});
+  double free0 = 0;
+  for (std::size_t i = 0; i < w.particles.size(); ++i)
+    if (int(w.particles.material[i]) == w.params.waterMaterial) free0 += w.particles.mass[i];
+  const std::size_t count0 = w.particles.size();
+  advanceTo(w, 0.1);
+  double total = 0;
+  for (std::size_t i = 0; i < w.particles.size(); ++i) {
+    if (int(w.particles.material[i]) == w.params.waterMaterial) total += w.particles.mass[i];
+    total += w.particles.storedWater[i];
+  }
+  // Deleting particles leaves holes that make a few splash out of the domain: booked, not lost.
+  const MaterialIndex water = MaterialIndex(w.params.waterMaterial);
+  EXPECT_GT(w.ledger.absorbedCount, 10u);
+  EXPECT_EQ(w.particles.size() + w.ledger.absorbedCount + w.ledger.removedCount[water], count0);
+  EXPECT_NEAR(total + w.ledger.removedMass[water], free0, 1e-9 * free0);
+}

@@ -57,7 +57,8 @@ nlohmann::ordered_json frameStats(const World& world, int frame, double wallSeco
       ++sandCount;
     }
   const double freeWater = world.params.waterMaterial >= 0 ? mass[world.params.waterMaterial] : 0.0;
-  j["water"] = {{"free", freeWater}, {"stored", stored}, {"total", freeWater + stored}};
+  j["water"] = {{"free", freeWater}, {"stored", stored}, {"total", freeWater + stored},
+                {"absorbedParticles", world.ledger.absorbedCount}};
   j["meanSandSaturation"] = sandCount ? sandSaturation / double(sandCount) : 0.0;
   return j;
 }

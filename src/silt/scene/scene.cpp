@@ -40,7 +40,7 @@ OrderedJson sceneToJson(const Scene& scene) {
                      {"minTimeStep", s.minTimeStep},       {"cfl", s.cfl},
                      {"speedOfSound", s.speedOfSound},     {"expectedMaxSpeed", s.expectedMaxSpeed},
                      {"xsph", s.xsph}, {"artificialViscosity", s.artificialViscosity},                     {"seed", s.seed},
-                     {"reorderEvery", s.reorderEvery}};
+                     {"reorderEvery", s.reorderEvery},     {"minFluidMass", s.minFluidMass}};
   j["domain"] = {{"min", vec(scene.domainMin)}, {"max", vec(scene.domainMax)}};
   OrderedJson materials = OrderedJson::object();
   for (const auto& m : scene.materials)
@@ -50,7 +50,7 @@ OrderedJson sceneToJson(const Scene& scene) {
                            {"cohesionWet", m.cohesionWet}, {"idealSaturation", m.idealSaturation},
                            {"porosity", m.porosity}, {"permeability", m.permeability},
                            {"capillaryPressure", m.capillaryPressure}, {"mudViscosity", m.mudViscosity},
-                           {"clusterRange", m.clusterRange}};
+                           {"absorptionRate", m.absorptionRate}, {"clusterRange", m.clusterRange}};
     else
       materials[m.name] = {{"type", m.type}, {"density", m.density}, {"viscosity", m.viscosity}};
   j["materials"] = materials;

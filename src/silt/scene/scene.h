@@ -25,6 +25,7 @@ struct MaterialSpec {
   double permeability = 1e-10;  // K, m^2
   double capillaryPressure = 4000;  // k_p, Pa: drives water from wet to dry sand
   double mudViscosity = 5;      // mu, Pa s: mixture viscosity at full saturation
+  double absorptionRate = 20;   // k_abs, 1/s: how fast touching water soaks in
   double clusterRange = 0.9;  // h' as a fraction of the support radius h_s
 };
 
@@ -90,6 +91,7 @@ struct SimulationSpec {
   double artificialViscosity = 0.02;  // alpha (BT07); damps acoustic noise of WCSPH
   int seed = 1;
   int reorderEvery = 10;
+  double minFluidMass = 0.1;  // fraction of a full particle's mass under which a soaking water particle is removed
 };
 
 struct OutputSpec {

@@ -234,6 +234,7 @@ Scene parseScene(const OrderedJson& document, const std::string& file) {
     sim.xsph = s.number("xsph", sim.xsph, 0, 1, "in [0, 1]");
     sim.artificialViscosity = s.number("artificialViscosity", sim.artificialViscosity, 0, 10, "in [0, 10] (alpha, BT07)");
     sim.seed = s.integer("seed", sim.seed, 0, 2147483647, "in [0, 2147483647]");
+    sim.minFluidMass = s.number("minFluidMass", sim.minFluidMass, 0, 0.9, "in [0, 0.9] (fraction of a particle's mass)");
     sim.reorderEvery = s.integer("reorderEvery", sim.reorderEvery, 1, 1000000, "in [1, 1000000] (steps)");
     if (sim.minTimeStep > sim.maxTimeStep)
       fail(file, s.pathOf("minTimeStep"), std::to_string(sim.minTimeStep), "a value <= simulation.maxTimeStep");
@@ -272,6 +273,7 @@ Scene parseScene(const OrderedJson& document, const std::string& file) {
         spec.permeability = mr.number("permeability", spec.permeability, 1e-20, 1e-3, "in [1e-20, 1e-3] (m^2)");
         spec.capillaryPressure = mr.number("capillaryPressure", spec.capillaryPressure, 0, 1e8, "in [0, 1e8] (Pa)");
         spec.mudViscosity = mr.number("mudViscosity", spec.mudViscosity, 0, 1e5, "in [0, 1e5] (Pa s)");
+        spec.absorptionRate = mr.number("absorptionRate", spec.absorptionRate, 0, 1e4, "in [0, 1e4] (1/s)");
         spec.clusterRange = mr.number("clusterRange", spec.clusterRange, 0.3, 1, "in [0.3, 1] (fraction of h_s)");
       } else {
         spec.clusterRange = 0;

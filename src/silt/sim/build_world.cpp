@@ -117,6 +117,7 @@ World buildWorld(const Scene& sceneIn) {
       break;
     }
   p.bulkVolume = Real(dx * dx * dx);
+  p.minFluidMass = Real(sim.minFluidMass * p.waterDensity * dx * dx * dx);
 
   // Bodies, as lattices; the points outside the domain are dropped here, and
   // the points inside count as the initial mass.
@@ -163,6 +164,7 @@ World buildWorld(const Scene& sceneIn) {
       mp.porosity = Real(m.porosity);
       mp.permeability = Real(m.permeability);
       mp.capillaryPressure = Real(m.capillaryPressure);
+      mp.absorptionRate = Real(m.absorptionRate);
     }
     mp.clusterRange = Real(m.clusterRange * 2 * dx);
     world.hasSand = world.hasSand || mp.isSand;

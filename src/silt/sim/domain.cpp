@@ -13,10 +13,18 @@ void emitAndRemove(World& world, double t0, double t1) {
   const std::size_t n = ps.size();
   world.removeFlags.assign(n, 0);
   bool any = false;
+  // Water absorbed whole by sand this step: its mass is in the sand already.
+  for (std::size_t i = 0; i < world.absorbedFlags.size() && i < n; ++i)
+    if (world.absorbedFlags[i]) {
+      world.removeFlags[i] = 1;
+      ++world.ledger.absorbedCount;
+      any = true;
+    }
+  world.absorbedFlags.clear();
   const Vec3 lo = world.params.domainMin, hi = world.params.domainMax;
   for (std::size_t i = 0; i < n; ++i) {
     const Vec3& x = ps.position[i];
-    if ((x.array() < lo.array()).any() || (x.array() > hi.array()).any()) {
+    if (!world.removeFlags[i] && ((x.array() < lo.array()).any() || (x.array() > hi.array()).any())) {
       world.removeFlags[i] = 1;
       ++world.ledger.removedCount[ps.material[i]];
       world.ledger.removedMass[ps.material[i]] += ps.mass[i];

@@ -112,8 +112,13 @@ void step(World& world, Real dt) {
   double t1 = omp_get_wtime();
   world.times.neighbours += t1 - t0;
 
-  if (world.hasSand)
+  if (world.hasSand) {
     diffuseStoredWater(ps, world.fluidNeighbours, world.kernel, world.materials, darcyParams(p), dt, world.porous);
+    updateMaterialLaws(ps, world.materials, p.waterDensity, p.bulkVolume);
+    absorbWater(ps, world.fluidNeighbours, world.kernel, world.materials,
+                {p.waterMaterial, p.waterDensity, p.bulkVolume, p.minFluidMass}, dt, world.absorbedFlags,
+                world.absorption);
+  }
   updateMaterialLaws(ps, world.materials, p.waterDensity, p.bulkVolume);
   computeDensity(ps, world.fluidNeighbours, world.boundary, world.boundaryNeighbours, world.kernel, world.materials);
   computePressure(ps, world.materials);

@@ -11,6 +11,7 @@
 #include "silt/core/particle_store.h"
 #include "silt/granular/friction.h"
 #include "silt/granular/rigid_clusters.h"
+#include "silt/porous/absorption.h"
 #include "silt/porous/darcy.h"
 #include "silt/scene/emitters.h"
 #include "silt/scene/scene.h"
@@ -29,13 +30,15 @@ struct SimulationParams {
   Real waterDensity, waterViscosity;  // the pore fluid: rho_w, mu_w (dynamic)
   int waterMaterial = -1;             // its material index, -1 if the scene has no fluid
   Real bulkVolume;                    // V = dx^3, a sand particle's bulk volume
+  Real minFluidMass;                  // kg: lighter soaking water particles are absorbed whole
 };
 
 // What entered and left the world, per material, for the mass balance.
 struct MassLedger {
   std::vector<std::uint64_t> emittedCount, removedCount;
   std::vector<double> emittedMass, removedMass, initialMass;
-  double initialStoredWater = 0;  // water in the sand at t = 0 (part of initialMass of the sand)
+  double initialStoredWater = 0;
+  std::uint64_t absorbedCount = 0;  // water particles absorbed whole by sand  // water in the sand at t = 0 (part of initialMass of the sand)
 };
 
 struct StageTimes {
@@ -68,6 +71,8 @@ struct World {
   GranularScratch granular;
   ClusterScratch clusters;
   PorousScratch porous;
+  AbsorptionScratch absorption;
+  std::vector<char> absorbedFlags;  // water particles absorbed whole this step, removed at its end
   int clusterCount = 0;
 };
 

@@ -1,0 +1,112 @@
+#include "silt/porous/absorption.h"
+
+#include <cmath>
+
+namespace silt {
+
+std::size_t absorbWater(ParticleStore& particles, const NeighbourLists& neighbours, const CubicSplineKernel& kernel,
+                        const std::vector<MaterialParams>& materials, const AbsorptionParams& params, Real dt,
+                        std::vector<char>& remove, AbsorptionScratch& scratch) {
+  const std::size_t n = particles.size();
+  remove.assign(n, 0);
+  if (params.waterMaterial < 0) return 0;
+  const MaterialIndex water = MaterialIndex(params.waterMaterial);
+  scratch.fluidLimit.assign(n, 0);
+  scratch.sandLimit.assign(n, 0);
+  scratch.exactRatio.assign(n, 0);
+  scratch.gain.assign(n, 0);
+  scratch.momentumGain.assign(n, Vec3d::Zero());
+  const MaterialIndex* mat = particles.material.data();
+  const Vec3* x = particles.position.data();
+  const double w0 = kernel.valueAtZero();
+  auto capacity = [&](std::size_t i) {
+    const MaterialParams& m = materials[mat[i]];
+    return std::max(0.0, double(params.waterDensity) * m.porosity * params.bulkVolume - particles.storedWater[i]);
+  };
+  // R_ai = k_abs dt max(0, 1 - S_i) (W_ai / W(0)) m_a, the same from either side.
+  auto request = [&](std::size_t a, std::size_t i) -> double {
+    const MaterialParams& m = materials[mat[i]];
+    const double unsaturated = std::max(0.0, 1.0 - double(particles.saturation[i]));
+    return double(m.absorptionRate) * dt * unsaturated * kernel.value((x[a] - x[i]).norm()) / w0 *
+           double(particles.mass[a]);
+  };
+  auto isSand = [&](std::uint32_t j) { return materials[mat[j]].isSand; };
+
+  // Pass 1, per water particle: it cannot give more than it has.
+#pragma omp parallel for schedule(static)
+  for (std::size_t a = 0; a < n; ++a) {
+    if (mat[a] != water) continue;
+    double sum = 0;
+    for (std::uint32_t k = neighbours.begin(a); k < neighbours.end(a); ++k)
+      if (const std::uint32_t i = neighbours.index[k]; isSand(i)) sum += request(a, i);
+    scratch.fluidLimit[a] = sum > particles.mass[a] ? particles.mass[a] / sum : 1.0;
+  }
+  // Pass 2, per sand particle: it cannot take more than its pores hold.
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!materials[mat[i]].isSand) continue;
+    double sum = 0;
+    for (std::uint32_t k = neighbours.begin(i); k < neighbours.end(i); ++k)
+      if (const std::uint32_t a = neighbours.index[k]; mat[a] == water) sum += scratch.fluidLimit[a] * request(a, i);
+    const double cap = capacity(i);
+    scratch.sandLimit[i] = sum > cap ? cap / sum : 1.0;
+  }
+  // Pass 3, per water particle: its new mass. exactRatio rescales the
+  // transfers so that the sand gains exactly what the float mass lost; a
+  // particle left under the minimum gives all it has and is removed.
+  std::size_t flagged = 0;
+#pragma omp parallel for schedule(static) reduction(+ : flagged)
+  for (std::size_t a = 0; a < n; ++a) {
+    if (mat[a] != water) continue;
+    double given = 0;
+    for (std::uint32_t k = neighbours.begin(a); k < neighbours.end(a); ++k)
+      if (const std::uint32_t i = neighbours.index[k]; isSand(i))
+        given += scratch.fluidLimit[a] * scratch.sandLimit[i] * request(a, i);
+    if (given <= 0) continue;
+    const double before = particles.mass[a];
+    const Real after = Real(before - given);
+    if (after < params.minimumMass) {
+      scratch.exactRatio[a] = before / given;
+      remove[a] = 1;
+      ++flagged;
+    } else {
+      scratch.exactRatio[a] = (before - double(after)) / given;
+    }
+  }
+  // Pass 4, per sand particle: gather the water and its momentum.
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!materials[mat[i]].isSand) continue;
+    double gain = 0;
+    Vec3d momentum = Vec3d::Zero();
+    for (std::uint32_t k = neighbours.begin(i); k < neighbours.end(i); ++k) {
+      const std::uint32_t a = neighbours.index[k];
+      if (mat[a] != water || scratch.exactRatio[a] == 0) continue;
+      const double g = scratch.exactRatio[a] * scratch.fluidLimit[a] * scratch.sandLimit[i] * request(a, i);
+      gain += g;
+      momentum += g * particles.velocity[a].cast<double>();
+    }
+    scratch.gain[i] = gain;
+    scratch.momentumGain[i] = momentum;
+  }
+  // Apply: water loses mass (velocity unchanged), sand gains mass and momentum.
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
+    if (mat[i] == water && scratch.exactRatio[i] > 0 && !remove[i]) {
+      double given = 0;  // recomputed as in pass 3, so the float result is the same
+      for (std::uint32_t k = neighbours.begin(i); k < neighbours.end(i); ++k)
+        if (const std::uint32_t s = neighbours.index[k]; isSand(s))
+          given += scratch.fluidLimit[i] * scratch.sandLimit[s] * request(i, s);
+      particles.mass[i] = Real(double(particles.mass[i]) - given);
+    } else if (materials[mat[i]].isSand && scratch.gain[i] > 0) {
+      const double m = particles.mass[i];
+      particles.velocity[i] =
+          ((m * particles.velocity[i].cast<double>() + scratch.momentumGain[i]) / (m + scratch.gain[i])).cast<Real>();
+      particles.storedWater[i] += scratch.gain[i];
+      particles.mass[i] = Real(m + scratch.gain[i]);
+    }
+  }
+  return flagged;
+}
+
+}  // namespace silt
