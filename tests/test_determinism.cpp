@@ -44,3 +44,16 @@ TEST(Determinism, SandColumnIsIdenticalWithOneAndTwoThreads) {
   };
   EXPECT_TRUE(run(1) == run(2));
 }
+
+// And the porous stages: Darcy diffusion and absorption.
+TEST(Determinism, SoakingSandIsIdenticalWithOneAndTwoThreads) {
+  auto run = [](int threads) {
+    omp_set_num_threads(threads);
+    World w = test::loadWorld("tests/data/soak.json", {"simulation.reorderEvery=3", "simulation.minFluidMass=0.9"});
+    advanceTo(w, 0.06);
+    omp_set_num_threads(omp_get_num_procs());
+    EXPECT_GT(w.ledger.absorbedCount, 0u);
+    return encodePly(collectFrame(w, 1));
+  };
+  EXPECT_TRUE(run(1) == run(2));
+}

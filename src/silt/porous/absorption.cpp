@@ -14,6 +14,7 @@ std::size_t absorbWater(ParticleStore& particles, const NeighbourLists& neighbou
   scratch.fluidLimit.assign(n, 0);
   scratch.sandLimit.assign(n, 0);
   scratch.exactRatio.assign(n, 0);
+  scratch.given.assign(n, 0);
   scratch.gain.assign(n, 0);
   scratch.momentumGain.assign(n, Vec3d::Zero());
   const MaterialIndex* mat = particles.material.data();
@@ -63,6 +64,7 @@ std::size_t absorbWater(ParticleStore& particles, const NeighbourLists& neighbou
       if (const std::uint32_t i = neighbours.index[k]; isSand(i))
         given += scratch.fluidLimit[a] * scratch.sandLimit[i] * request(a, i);
     if (given <= 0) continue;
+    scratch.given[a] = given;
     const double before = particles.mass[a];
     const Real after = Real(before - given);
     if (after < params.minimumMass) {
@@ -93,11 +95,7 @@ std::size_t absorbWater(ParticleStore& particles, const NeighbourLists& neighbou
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < n; ++i) {
     if (mat[i] == water && scratch.exactRatio[i] > 0 && !remove[i]) {
-      double given = 0;  // recomputed as in pass 3, so the float result is the same
-      for (std::uint32_t k = neighbours.begin(i); k < neighbours.end(i); ++k)
-        if (const std::uint32_t s = neighbours.index[k]; isSand(s))
-          given += scratch.fluidLimit[i] * scratch.sandLimit[s] * request(i, s);
-      particles.mass[i] = Real(double(particles.mass[i]) - given);
+      particles.mass[i] = Real(double(particles.mass[i]) - scratch.given[i]);  // the float value of pass 3
     } else if (materials[mat[i]].isSand && scratch.gain[i] > 0) {
       const double m = particles.mass[i];
       particles.velocity[i] =

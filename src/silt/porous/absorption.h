@@ -16,7 +16,7 @@ struct AbsorptionScratch {
   std::vector<double> fluidLimit;   // alpha_a = min(1, m_a / sum_i R_ai)
   std::vector<double> sandLimit;    // beta_i = min(1, Cap_i / sum_a alpha_a R_ai)
   std::vector<double> exactRatio;   // (m_a - m_a,new) / requested: makes the float rounding exact
-  std::vector<double> weightSum;    // sum_i W_ai over sand neighbours, for handing over a deleted remainder
+  std::vector<double> given;        // water mass a water particle gives this step
   std::vector<double> gain;
   std::vector<Vec3d> momentumGain;
 };
