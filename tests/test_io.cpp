@@ -9,6 +9,7 @@
 #include "silt/boundary/sampling.h"
 #include "silt/io/frame.h"
 #include "silt/scene/fill.h"
+#include "silt/sim/step.h"
 #include "test_support.h"
 
 using namespace silt;
@@ -118,4 +119,21 @@ TEST(Boundary, ContainerWallsContinueTheLattice) {
   for (double v : walls.volumes) volume += v;
   // Two layers of dx around the box, none above the open top: the shell volume exactly.
   EXPECT_NEAR(volume, 0.14 * 0.12 * 0.14 - 0.1 * 0.1 * 0.1, 1e-9);
+}
+
+// The point of the lattice walls: at rest, a fluid lattice touching them has
+// the bulk density everywhere, corners included (a single Akinci layer gave
+// +30 % on faces and +100 % in corners).
+TEST(Boundary, RestingFluidSeesBulkDensityAtWallsAndCorners) {
+  World w = test::loadWorld("scenes/hydrostatic.json", {"simulation.gravity=[0,0,0]"});
+  step(w, Real(1e-7));  // computes neighbours and densities; nothing moves
+  double lo = 1e9, hi = 0;
+  for (std::size_t i = 0; i < w.particles.size(); ++i) {
+    if (w.particles.position[i][1] > 0.25) continue;  // the free surface is deficient by design
+    lo = std::min(lo, double(w.particles.density[i]));
+    hi = std::max(hi, double(w.particles.density[i]));
+  }
+  // The cubic-spline lattice sum is 0.99997 rho_0 (physics.md sec. 1.1 kernel, h_s = 2 dx).
+  EXPECT_NEAR(lo, 1000 * 0.99997, 0.5);
+  EXPECT_NEAR(hi, 1000 * 0.99997, 0.5);
 }

@@ -32,7 +32,6 @@ void diffuseStoredWater(ParticleStore& particles, const NeighbourLists& neighbou
                         PorousScratch& scratch) {
   const std::size_t n = particles.size();
   scratch.potential.resize(n);
-  scratch.outflow.resize(n);
   scratch.limiter.resize(n);
   scratch.change.resize(n);
   const Vec3* x = particles.position.data();
@@ -59,17 +58,17 @@ void diffuseStoredWater(ParticleStore& particles, const NeighbourLists& neighbou
     return -params.waterDensity * 2 * permeability * relative / params.waterViscosity * dPhi * v2 * xDotGrad /
            (r2 + epsilon);
   };
-  auto isPorousPair = [&](std::size_t i, std::uint32_t j) { return j != i && materials[mat[j]].isSand; };
-  // Pass 1: outflow and the positivity limiter of each donor.
+  // Calls f(j) for the sand neighbours j != i of a sand particle i.
+  auto forEachSandNeighbour = [&](std::size_t i, auto&& f) {
+    if (!materials[mat[i]].isSand) return;
+    for (std::uint32_t k = neighbours.begin(i); k < neighbours.end(i); ++k)
+      if (const std::uint32_t j = neighbours.index[k]; j != i && materials[mat[j]].isSand) f(j);
+  };
+  // Pass 1: the positivity limiter of each donor, from its total outflow.
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < n; ++i) {
     Real out = 0;
-    if (materials[mat[i]].isSand)
-      for (std::uint32_t k = neighbours.begin(i); k < neighbours.end(i); ++k) {
-        const std::uint32_t j = neighbours.index[k];
-        if (isPorousPair(i, j)) out += std::max(Real(0), pairFlux(i, j));
-      }
-    scratch.outflow[i] = out;
+    forEachSandNeighbour(i, [&](std::uint32_t j) { out += std::max(Real(0), pairFlux(i, j)); });
     const double available = particles.storedWater[i];
     scratch.limiter[i] = double(out) * dt > available ? Real(available / (double(out) * dt)) : Real(1);
   }
@@ -77,13 +76,10 @@ void diffuseStoredWater(ParticleStore& particles, const NeighbourLists& neighbou
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < n; ++i) {
     double net = 0;
-    if (materials[mat[i]].isSand)
-      for (std::uint32_t k = neighbours.begin(i); k < neighbours.end(i); ++k) {
-        const std::uint32_t j = neighbours.index[k];
-        if (!isPorousPair(i, j)) continue;
-        const Real q = pairFlux(i, j);
-        net += double(q > 0 ? scratch.limiter[i] * q : scratch.limiter[j] * q);
-      }
+    forEachSandNeighbour(i, [&](std::uint32_t j) {
+      const Real q = pairFlux(i, j);
+      net += double(q > 0 ? scratch.limiter[i] * q : scratch.limiter[j] * q);
+    });
     scratch.change[i] = -double(dt) * net;
   }
 #pragma omp parallel for schedule(static)

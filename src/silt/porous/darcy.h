@@ -13,7 +13,6 @@ namespace silt {
 
 struct PorousScratch {
   std::vector<Real> potential;   // Phi_i = k_p S_i - rho_w g . x_i
-  std::vector<Real> outflow;     // sum of the positive pair fluxes
   std::vector<Real> limiter;     // alpha_i = min(1, m_f / (dt Out_i))
   std::vector<double> change;  // double, so that the antisymmetric exchange sums to zero to rounding
 };
