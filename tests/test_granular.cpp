@@ -102,3 +102,43 @@ TEST(Validation, DrySandColumnRunoutFollowsLube2005) {
   (void)waterKinetic;
   (void)waterRemoved;
 }
+
+// The column of scenes/sand_column.json (H = 10 cm, L0 = 5 cm) at the ideal
+// saturation with c_wet = 500 Pa stands: the Mohr-Coulomb critical height of
+// a vertical cut, H_c = 4 c tan(45 + phi/2) / (rho g) = 0.21 m (Terzaghi), is
+// twice its height. Dry, the same column collapses (Lube: front at 3.4 L0).
+// Fully saturated it has neither friction nor cohesion (LD09 eq. 6) and
+// slumps lower than the dry pile, which keeps a slope of repose.
+TEST(Validation, MoistColumnStandsDryCollapsesSaturatedSlumps) {
+  struct Shape {
+    double front = 0, top = 0, maxDisplacement = 0;
+  };
+  auto runColumn = [](double saturation, double endTime) {
+    World w = test::loadWorld("scenes/sand_column.json",
+                              {"materials.sand.cohesionWet=500", "bodies.0.saturation=" + std::to_string(saturation)});
+    std::vector<Vec3> start(w.particles.size());
+    for (std::size_t i = 0; i < w.particles.size(); ++i) start[w.particles.id[i]] = w.particles.position[i];
+    advanceTo(w, endTime);
+    Shape shape;
+    for (std::size_t i = 0; i < w.particles.size(); ++i) {
+      const Vec3& x = w.particles.position[i];
+      shape.front = std::max(shape.front, double(x[0]));
+      shape.top = std::max(shape.top, double(x[1]));
+      shape.maxDisplacement = std::max(shape.maxDisplacement, double((x - start[w.particles.id[i]]).norm()));
+    }
+    EXPECT_EQ(w.ledger.removedCount[0], 0u);
+    return shape;
+  };
+  const double dx = 0.005, L0 = 0.05, H0 = 0.1;
+  const Shape moist = runColumn(0.4, 1.0);
+  RecordProperty("moistMaxDisplacement", std::to_string(moist.maxDisplacement));
+  EXPECT_LT(moist.maxDisplacement, 0.5 * dx) << "the moist column must stand";
+  const Shape dry = runColumn(0.0, 2.0);
+  EXPECT_GT(dry.front, 2 * L0);
+  EXPECT_LT(dry.top, 0.8 * H0);
+  const Shape saturated = runColumn(1.0, 2.0);
+  RecordProperty("dryTop", std::to_string(dry.top));
+  RecordProperty("saturatedTop", std::to_string(saturated.top));
+  EXPECT_LT(saturated.top, dry.top - 2 * dx) << "saturated sand must slump lower than dry";
+  EXPECT_GT(saturated.front, dry.front) << "and spread further";
+}

@@ -13,7 +13,7 @@ void applyWallFriction(ParticleStore& particles, const BoundaryParticles& bounda
     const MaterialParams& mi = materials[particles.material[i]];
     if (!mi.isSand || boundaryNeighbours.begin(i) == boundaryNeighbours.end(i)) continue;
     const Vec3 xi = particles.position[i];
-    const Real rho = particles.density[i], rho0 = mi.restDensity;
+    const Real rho = particles.density[i], rho0 = particleRestDensity(mi, particles.mass[i]);
     Vec3 away = Vec3::Zero(), wallAcceleration = Vec3::Zero();
     Real frictionSum = 0, weightSum = 0;
     for (std::uint32_t k = boundaryNeighbours.begin(i); k < boundaryNeighbours.end(i); ++k) {

@@ -18,4 +18,15 @@ struct MaterialParams {
   Real clusterRange = 0;         // h', m: rigid particles closer than this join one cluster
 };
 
+// The rest density of one particle. Sand: the material's (grains only),
+// scaled by the particle's mass over a fresh particle's, since wet sand
+// (grains + stored water) is denser at rest (physics.md sec. 7, dynamic
+// mass). Without it a 40 % saturated column is 10 % over its rest density and
+// the Tait pressure blows it apart. Water keeps its material's: a partly
+// absorbed (lighter) water particle is a sub-resolution remnant, and with a
+// scaled rest density it would be a bubble that the pressure shoots out.
+inline Real particleRestDensity(const MaterialParams& m, Real mass) {
+  return m.isSand ? m.restDensity * (mass / m.particleMass) : m.restDensity;
+}
+
 }  // namespace silt

@@ -23,7 +23,7 @@ void computeDensity(ParticleStore& particles, const NeighbourLists& neighbours, 
       boundaryVolume += vb[b] * kernel.value((xi - xb[b]).norm());
     }
     particles.density[i] =
-        particles.mass[i] * numberDensity + materials[particles.material[i]].restDensity * boundaryVolume;
+        particles.mass[i] * numberDensity + particleRestDensity(materials[particles.material[i]], particles.mass[i]) * boundaryVolume;
   }
 }
 

@@ -57,7 +57,7 @@ void computeFluidAccelerations(ParticleStore& particles, const NeighbourLists& n
     // frozen particle of volume V_b (Akinci 2012 eq. 10 with Psi_b = rho_0 V_b)
     // and the wall pressure extrapolated from the fluid (Adami 2012), rho_b = rho_0.
     // Friction: Akinci eq. 11.
-    const Real rho0 = mi.restDensity;
+    const Real rho0 = particleRestDensity(mi, m[i]);
     const Real invRho0Squared = Real(1) / (rho0 * rho0);
     for (std::uint32_t k = boundaryNeighbours.begin(i); k < boundaryNeighbours.end(i); ++k) {
       const std::uint32_t b = boundaryNeighbours.index[k];

@@ -7,7 +7,7 @@ void computePressure(ParticleStore& particles, const std::vector<MaterialParams>
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < n; ++i) {
     const MaterialParams& m = materials[particles.material[i]];
-    particles.pressure[i] = taitPressure(particles.density[i], m.restDensity, m.taitStiffness);
+    particles.pressure[i] = taitPressure(particles.density[i], particleRestDensity(m, particles.mass[i]), m.taitStiffness);
   }
 }
 
