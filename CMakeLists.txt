@@ -44,6 +44,7 @@ add_library(silt_core STATIC
   src/silt/granular/rigid_clusters.cpp
   src/silt/porous/darcy.cpp
   src/silt/porous/absorption.cpp
+  src/silt/porous/emission.cpp
   src/silt/scene/scene.cpp
   src/silt/scene/scene_parser.cpp
   src/silt/scene/fill.cpp

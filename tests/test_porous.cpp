@@ -117,3 +117,103 @@ TEST(Validation, WholeAbsorbedParticlesKeepTheWaterTotal) {
   EXPECT_EQ(w.particles.size() + w.ledger.absorbedCount + w.ledger.removedCount[water], count0);
   EXPECT_NEAR(total + w.ledger.removedMass[water], free0, 1e-9 * free0);
 }
+
+namespace {
+// Raises every sand particle of the world to saturation S, its mass with it.
+void oversaturate(World& w, double saturation) {
+  for (std::size_t i = 0; i < w.particles.size(); ++i) {
+    const MaterialParams& m = w.materials[w.particles.material[i]];
+    if (!m.isSand) continue;
+    const double target = saturation * w.params.waterDensity * m.porosity * w.params.bulkVolume;
+    w.particles.mass[i] += Real(target - w.particles.storedWater[i]);
+    w.particles.storedWater[i] = target;
+  }
+  updateMaterialLaws(w.particles, w.materials, w.params.waterDensity, w.params.bulkVolume);
+}
+}  // namespace
+
+// One emission pass over an oversaturated block (S = 2) with a sheared
+// velocity field: water particles are born outside the sand, the water moved
+// equals what the pores lost, no pore is drained below S = 1, and momentum
+// is conserved (physics.md sec. 6.6).
+TEST(Emission, ConservesWaterAndMomentumAndBirthsOutsideTheSand) {
+  World w = test::loadWorld("tests/data/oversaturated.json");
+  oversaturate(w, 2.0);
+  ParticleStore& ps = w.particles;
+  const SimulationParams& p = w.params;
+  for (std::size_t i = 0; i < ps.size(); ++i) ps.velocity[i] = Vec3(0.1f, 2 * ps.position[i][1], -0.05f);
+  w.grid.build(ps.position, p.domainMin, p.domainMax - p.domainMin, p.supportRadius);
+  findNeighbours(w.grid, ps.position, p.supportRadius, w.fluidNeighbours);
+  findNeighbours(w.boundary.grid, ps.position, p.supportRadius, w.boundaryNeighbours);
+  auto totals = [&](double& water, Vec3d& momentum) {
+    water = 0;
+    momentum.setZero();
+    for (std::size_t i = 0; i < ps.size(); ++i) {
+      water += ps.storedWater[i] + (int(ps.material[i]) == p.waterMaterial ? double(ps.mass[i]) : 0.0);
+      momentum += double(ps.mass[i]) * ps.velocity[i].cast<double>();
+    }
+    for (const Spawn& s : w.emission.spawns) {
+      water += s.mass;
+      momentum += double(s.mass) * s.velocity.cast<double>();
+    }
+  };
+  double water0, water1;
+  Vec3d momentum0, momentum1;
+  totals(water0, momentum0);
+  const Real waterMass = w.materials[p.waterMaterial].particleMass;
+  const EmissionResult result =
+      emitWater(ps, w.fluidNeighbours, w.boundary, w.boundaryNeighbours, w.kernel, w.materials,
+                {p.waterMaterial, p.waterDensity, p.bulkVolume, p.spacing, waterMass}, w.emission);
+  totals(water1, momentum1);
+  ASSERT_GT(result.spawned, 0u);
+  EXPECT_EQ(result.spawned, w.emission.spawns.size());
+  EXPECT_NEAR(result.mass, double(result.spawned) * waterMass, 1e-12);
+  EXPECT_NEAR(water1, water0, 1e-12 * water0);
+  // Mass moves inside the momentum: the float mass column rounds, so the tolerance is float's.
+  EXPECT_LT((momentum1 - momentum0).norm(), 1e-6 * momentum0.norm());
+  for (std::size_t i = 0; i < ps.size(); ++i)
+    if (w.materials[ps.material[i]].isSand)
+      ASSERT_GE(ps.storedWater[i] / (p.waterDensity * w.materials[ps.material[i]].porosity * p.bulkVolume), 1 - 1e-9);
+  for (const Spawn& s : w.emission.spawns) {
+    double nearest = 1;
+    for (std::size_t i = 0; i < ps.size(); ++i) nearest = std::min(nearest, double((ps.position[i] - s.position).norm()));
+    EXPECT_GE(nearest, 0.75 * p.spacing - 1e-7);
+    // Not into the walls: x and z inside the container, y above the floor.
+    EXPECT_GT(s.position[1], 0.5 * p.spacing);
+  }
+}
+
+// Over 0.3 s the block at S = 1.3 gives water back through its free
+// surface: free plus stored water holds to 1e-9 at every frame, and at least
+// a third of the excess leaves (the rest stays under the water it emitted,
+// which covers the surface: births need a free place).
+TEST(Validation, OversaturatedSandEmitsWaterConservingMass) {
+  World w = test::loadWorld("tests/data/oversaturated.json");
+  oversaturate(w, 1.3);
+  auto water = [&]() {
+    double total = 0;
+    for (std::size_t i = 0; i < w.particles.size(); ++i)
+      total += w.particles.storedWater[i] +
+               (int(w.particles.material[i]) == w.params.waterMaterial ? double(w.particles.mass[i]) : 0.0);
+    return total;
+  };
+  const double water0 = water();
+  for (int frame = 1; frame <= 3; ++frame) {
+    advanceTo(w, 0.1 * frame);
+    EXPECT_NEAR(water(), water0, 1e-9 * water0) << "t = " << w.time;
+  }
+  // A third of the excess (0.3 x 0.4 x 640 = 77 particles' worth) at least.
+  EXPECT_GT(w.ledger.sandEmittedCount, 25u);
+  double meanSaturation = 0;
+  std::size_t sand = 0;
+  for (std::size_t i = 0; i < w.particles.size(); ++i)
+    if (w.materials[w.particles.material[i]].isSand) {
+      meanSaturation += w.particles.saturation[i];
+      ++sand;
+    }
+  meanSaturation /= double(sand);
+  RecordProperty("meanSaturation", std::to_string(meanSaturation));
+  EXPECT_LT(meanSaturation, 1.2);
+  EXPECT_GT(meanSaturation, 0.95) << "emission takes only water above S = 1";
+  EXPECT_EQ(w.ledger.removedCount[0] + w.ledger.removedCount[1], 0u);
+}

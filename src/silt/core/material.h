@@ -14,6 +14,8 @@ struct MaterialParams {
   Real frictionCoefficient = 0;  // dry mu_f in sqrt(3) sigma_s = mu_f p + c: sqrt(3) tan(frictionAngle)
   SaturationLaw law{0, 0, Real(0.4), 0};  // cohesions in the same law: sqrt(3) x Mohr-Coulomb c
   Real porosity = 0, permeability = 0, capillaryPressure = 0;  // phi, K (m^2), k_p (Pa)
+  Real oversaturationPressure = 0;  // k_o (Pa): p(S) = k_p S + k_o max(0, S - 1)
+  Real emissionThreshold = 0;       // delta_e: surface sand above S = 1 + delta_e emits water
   Real absorptionRate = 0;  // k_abs, 1/s
   Real clusterRange = 0;         // h', m: rigid particles closer than this join one cluster
 };

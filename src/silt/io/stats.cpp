@@ -58,7 +58,9 @@ nlohmann::ordered_json frameStats(const World& world, int frame, double wallSeco
     }
   const double freeWater = world.params.waterMaterial >= 0 ? mass[world.params.waterMaterial] : 0.0;
   j["water"] = {{"free", freeWater}, {"stored", stored}, {"total", freeWater + stored},
-                {"absorbedParticles", world.ledger.absorbedCount}};
+                {"absorbedParticles", world.ledger.absorbedCount},
+                {"emittedParticles", world.ledger.sandEmittedCount}, {"toppedUpParticles", world.ledger.sandMergedCount},
+                {"emittedMass", world.ledger.sandEmittedMass}};
   j["meanSandSaturation"] = sandCount ? sandSaturation / double(sandCount) : 0.0;
   return j;
 }

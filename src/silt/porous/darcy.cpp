@@ -38,12 +38,14 @@ void diffuseStoredWater(ParticleStore& particles, const NeighbourLists& neighbou
   const MaterialIndex* mat = particles.material.data();
   const Real epsilon = Real(0.01) * params.smoothingLength * params.smoothingLength;
   const Real v2 = params.bulkVolume * params.bulkVolume;
-  // Hydraulic potential (physics.md sec. 6.2): capillary-like k_p S, gravity folded in.
+  // Hydraulic potential (physics.md sec. 6.2): p(S) = k_p S + k_o max(0, S - 1), gravity folded in.
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < n; ++i) {
     const MaterialParams& m = materials[mat[i]];
-    scratch.potential[i] =
-        m.isSand ? m.capillaryPressure * particles.saturation[i] - params.waterDensity * params.gravity.dot(x[i]) : 0;
+    const Real s = particles.saturation[i];
+    scratch.potential[i] = m.isSand ? m.capillaryPressure * s + m.oversaturationPressure * std::max(Real(0), s - 1) -
+                                          params.waterDensity * params.gravity.dot(x[i])
+                                    : 0;
   }
   // Q_ij, the same expression from either side with the sign flipped.
   auto pairFlux = [&](std::size_t i, std::uint32_t j) -> Real {
@@ -94,8 +96,9 @@ void diffuseStoredWater(ParticleStore& particles, const NeighbourLists& neighbou
 Real porousTimeStepLimit(const std::vector<MaterialParams>& materials, const DarcyParams& params) {
   Real limit = std::numeric_limits<Real>::infinity();
   for (const auto& m : materials) {
-    if (!m.isSand || m.capillaryPressure <= 0) continue;
-    const Real diffusivity = m.permeability * m.capillaryPressure / (params.waterViscosity * m.porosity);
+    const Real stiffness = m.capillaryPressure + m.oversaturationPressure;  // the oversaturated branch is stiffer
+    if (!m.isSand || stiffness <= 0) continue;
+    const Real diffusivity = m.permeability * stiffness / (params.waterViscosity * m.porosity);
     limit = std::min(limit, Real(0.5) * params.smoothingLength * params.smoothingLength / (3 * diffusivity));
   }
   return limit;

@@ -12,7 +12,7 @@
 namespace silt {
 
 struct PorousScratch {
-  std::vector<Real> potential;   // Phi_i = k_p S_i - rho_w g . x_i
+  std::vector<Real> potential;   // Phi_i = k_p S_i + k_o max(0, S_i - 1) - rho_w g . x_i
   std::vector<Real> limiter;     // alpha_i = min(1, m_f / (dt Out_i))
   std::vector<double> change;  // double, so that the antisymmetric exchange sums to zero to rounding
 };
@@ -37,7 +37,7 @@ void diffuseStoredWater(ParticleStore& particles, const NeighbourLists& neighbou
 void updateMaterialLaws(ParticleStore& particles, const std::vector<MaterialParams>& materials, Real waterDensity,
                         Real bulkVolume);
 
-// The largest stable porous time step, 0.5 h^2 / (3 D), D = K k_p / (mu_w phi);
+// The largest stable porous time step, 0.5 h^2 / (3 D), D = K (k_p + k_o) / (mu_w phi);
 // infinity without sand.
 Real porousTimeStepLimit(const std::vector<MaterialParams>& materials, const DarcyParams& params);
 

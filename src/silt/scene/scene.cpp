@@ -50,7 +50,8 @@ OrderedJson sceneToJson(const Scene& scene) {
                            {"cohesionWet", m.cohesionWet}, {"idealSaturation", m.idealSaturation},
                            {"porosity", m.porosity}, {"permeability", m.permeability},
                            {"capillaryPressure", m.capillaryPressure}, {"mudViscosity", m.mudViscosity},
-                           {"absorptionRate", m.absorptionRate}, {"clusterRange", m.clusterRange}};
+                           {"oversaturationPressure", m.oversaturationPressure},
+                           {"emissionThreshold", m.emissionThreshold}, {"absorptionRate", m.absorptionRate}, {"clusterRange", m.clusterRange}};
     else
       materials[m.name] = {{"type", m.type}, {"density", m.density}, {"viscosity", m.viscosity}};
   j["materials"] = materials;

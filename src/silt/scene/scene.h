@@ -25,6 +25,8 @@ struct MaterialSpec {
   double permeability = 1e-10;  // K, m^2
   double capillaryPressure = 4000;  // k_p, Pa: drives water from wet to dry sand
   double mudViscosity = 5;      // mu, Pa s: mixture viscosity at full saturation
+  double oversaturationPressure = 40000;  // k_o, Pa: pushes water out of sand above S = 1
+  double emissionThreshold = 0.05;  // delta_e: surface sand above S = 1 + delta_e emits water particles
   double absorptionRate = 20;   // k_abs, 1/s: how fast touching water soaks in
   double clusterRange = 0.9;  // h' as a fraction of the support radius h_s
 };

@@ -273,6 +273,9 @@ Scene parseScene(const OrderedJson& document, const std::string& file) {
         spec.permeability = mr.number("permeability", spec.permeability, 1e-20, 1e-3, "in [1e-20, 1e-3] (m^2)");
         spec.capillaryPressure = mr.number("capillaryPressure", spec.capillaryPressure, 0, 1e8, "in [0, 1e8] (Pa)");
         spec.mudViscosity = mr.number("mudViscosity", spec.mudViscosity, 0, 1e5, "in [0, 1e5] (Pa s)");
+        spec.oversaturationPressure =
+            mr.number("oversaturationPressure", spec.oversaturationPressure, 0, 1e9, "in [0, 1e9] (Pa)");
+        spec.emissionThreshold = mr.number("emissionThreshold", spec.emissionThreshold, 0, 1, "in [0, 1]");
         spec.absorptionRate = mr.number("absorptionRate", spec.absorptionRate, 0, 1e4, "in [0, 1e4] (1/s)");
         spec.clusterRange = mr.number("clusterRange", spec.clusterRange, 0.3, 1, "in [0.3, 1] (fraction of h_s)");
       } else {

@@ -165,6 +165,8 @@ World buildWorld(const Scene& sceneIn) {
       mp.permeability = Real(m.permeability);
       mp.capillaryPressure = Real(m.capillaryPressure);
       mp.absorptionRate = Real(m.absorptionRate);
+      mp.oversaturationPressure = Real(m.oversaturationPressure);
+      mp.emissionThreshold = Real(m.emissionThreshold);
     }
     mp.clusterRange = Real(m.clusterRange * 2 * dx);
     world.hasSand = world.hasSand || mp.isSand;

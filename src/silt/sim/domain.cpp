@@ -10,6 +10,9 @@ void emitAndRemove(World& world, double t0, double t1) {
     world.ledger.emittedCount[m] += e.count;
     world.ledger.emittedMass[m] += e.mass;
   }
+  // Water that oversaturated sand gave back this step (porous/emission).
+  for (const Spawn& s : world.emission.spawns) ps.add(s.position, s.velocity, s.mass, MaterialIndex(world.params.waterMaterial));
+  world.emission.spawns.clear();
   const std::size_t n = ps.size();
   world.removeFlags.assign(n, 0);
   bool any = false;

@@ -118,6 +118,17 @@ void step(World& world, Real dt) {
     absorbWater(ps, world.fluidNeighbours, world.kernel, world.materials,
                 {p.waterMaterial, p.waterDensity, p.bulkVolume, p.minFluidMass}, dt, world.absorbedFlags,
                 world.absorption);
+    updateMaterialLaws(ps, world.materials, p.waterDensity, p.bulkVolume);
+    if (p.waterMaterial >= 0) {
+      const EmissionResult e = emitWater(ps, world.fluidNeighbours, world.boundary, world.boundaryNeighbours,
+                                         world.kernel, world.materials,
+                                         {p.waterMaterial, p.waterDensity, p.bulkVolume, p.spacing,
+                                          world.materials[p.waterMaterial].particleMass},
+                                         world.emission);
+      world.ledger.sandEmittedCount += e.spawned;
+      world.ledger.sandMergedCount += e.merged;
+      world.ledger.sandEmittedMass += e.mass;
+    }
   }
   updateMaterialLaws(ps, world.materials, p.waterDensity, p.bulkVolume);
   computeDensity(ps, world.fluidNeighbours, world.boundary, world.boundaryNeighbours, world.kernel, world.materials);

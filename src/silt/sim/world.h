@@ -13,6 +13,7 @@
 #include "silt/granular/rigid_clusters.h"
 #include "silt/porous/absorption.h"
 #include "silt/porous/darcy.h"
+#include "silt/porous/emission.h"
 #include "silt/scene/emitters.h"
 #include "silt/scene/scene.h"
 
@@ -38,7 +39,10 @@ struct MassLedger {
   std::vector<std::uint64_t> emittedCount, removedCount;
   std::vector<double> emittedMass, removedMass, initialMass;
   double initialStoredWater = 0;
-  std::uint64_t absorbedCount = 0;  // water particles absorbed whole by sand  // water in the sand at t = 0 (part of initialMass of the sand)
+  std::uint64_t absorbedCount = 0;  // water particles absorbed whole by sand
+  std::uint64_t sandEmittedCount = 0;  // water particles born from oversaturated sand
+  std::uint64_t sandMergedCount = 0;   // light water particles topped up from it instead
+  double sandEmittedMass = 0;          // kg of water the sand gave back
 };
 
 struct StageTimes {
@@ -72,6 +76,7 @@ struct World {
   ClusterScratch clusters;
   PorousScratch porous;
   AbsorptionScratch absorption;
+  EmissionScratch emission;  // its spawns are appended at the step's end
   std::vector<char> absorbedFlags;  // water particles absorbed whole this step, removed at its end
   int clusterCount = 0;
 };
