@@ -40,6 +40,7 @@ add_library(silt_core STATIC
   src/silt/boundary/mesh.cpp
   src/silt/boundary/sampling.cpp
   src/silt/boundary/wall_friction.cpp
+  src/silt/boundary/stickiness.cpp
   src/silt/granular/friction.cpp
   src/silt/granular/rigid_clusters.cpp
   src/silt/porous/darcy.cpp

@@ -13,6 +13,7 @@ struct BoundaryParticles {
   std::vector<Real> volume;    // given (lattice walls) or 0, then V_b = 1 / sum_k W_bk (Akinci 2012 eq. 4)
   std::vector<Real> friction;  // sigma_b of the boundary each sample belongs to
   std::vector<Real> sandFriction;  // Coulomb coefficient against sand
+  std::vector<Real> stickiness;    // peak stickiness pull on damp sand, m/s^2 (0: not sticky)
   std::vector<Real> pressure;  // extrapolated from the fluid each step (Adami et al. 2012)
   UniformGrid grid;
 

@@ -94,6 +94,7 @@ OrderedJson sceneToJson(const Scene& scene) {
     if (b.shape.kind == ShapeSpec::Kind::Box) o["open"] = b.openFaces;
     o["friction"] = b.friction;
     o["sandFriction"] = b.sandFriction;
+    o["stickiness"] = b.stickiness;
     boundaries.push_back(o);
   }
   j["boundaries"] = boundaries;

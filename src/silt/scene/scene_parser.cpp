@@ -360,6 +360,7 @@ Scene parseScene(const OrderedJson& document, const std::string& file) {
       }
       bs.friction = b.number("friction", bs.friction, 0, 100, "in [0, 100]");
       bs.sandFriction = b.number("sandFriction", bs.sandFriction, 0, 10, "in [0, 10] (Coulomb coefficient)");
+      bs.stickiness = b.number("stickiness", bs.stickiness, 0, 1e4, "in [0, 1e4] (m/s^2, the peak pull on damp sand)");
       b.rejectUnknownKeys();
       scene.boundaries.push_back(bs);
     }

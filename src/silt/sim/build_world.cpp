@@ -180,6 +180,8 @@ World buildWorld(const Scene& sceneIn) {
       world.boundary.volume.push_back(Real(samples.volumes[k]));
       world.boundary.friction.push_back(Real(b.friction));
       world.boundary.sandFriction.push_back(Real(b.sandFriction));
+      world.boundary.stickiness.push_back(Real(b.stickiness));
+      world.hasStickyWalls = world.hasStickyWalls || b.stickiness > 0;
     }
   }
   finalizeBoundary(world.boundary, world.kernel, p.domainMin, p.domainMax - p.domainMin);

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "silt/boundary/stickiness.h"
 #include "silt/boundary/wall_friction.h"
 #include "silt/fluid/density.h"
 #include "silt/fluid/forces.h"
@@ -53,10 +54,14 @@ Extremes measureExtremes(const ParticleStore& particles) {
 }
 
 // Sand on the predicted velocities v* (physics.md sec. 4.4 and 7.1): wall
-// friction, the rigid test and frictional stress, then rigid clusters.
+// friction and stickiness, the rigid test and frictional stress, then rigid
+// clusters (which thus move with the summed wall forces).
 void granularStages(World& world, Real dt) {
   ParticleStore& ps = world.particles;
   applyWallFriction(ps, world.boundary, world.boundaryNeighbours, world.kernel, world.materials, dt);
+  if (world.hasStickyWalls)
+    applyStickiness(ps, world.boundary, world.boundaryNeighbours, world.kernel, world.materials,
+                    world.params.supportRadius, dt);
   applyGranularFriction(ps, world.fluidNeighbours, world.kernel, world.materials, world.params.spacing, dt,
                         world.granular);
   world.clusterCount = findRigidClusters(ps, world.fluidNeighbours, world.materials, world.clusters);

@@ -59,6 +59,7 @@ struct World {
   BoundaryParticles boundary;
   std::vector<EmitterState> emitters;
   bool hasSand = false;  // the granular stages run only then
+  bool hasStickyWalls = false;  // a boundary with stickiness > 0
   MassLedger ledger;
 
   double time = 0;
