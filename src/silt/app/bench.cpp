@@ -7,6 +7,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "silt/scene/scene_parser.h"
 #include "silt/sim/step.h"
 #include "silt/sim/world.h"
 
@@ -43,7 +44,51 @@ Scene benchScene(int particles) {
 
 }  // namespace
 
+int runSceneBench(const BenchOptions& options) {
+  const Scene scene = loadScene(options.sceneFile, options.sets);
+  nlohmann::ordered_json results = nlohmann::ordered_json::array();
+  std::printf("silt bench: %s from t = %g s for %g s simulated, %s precision\n", options.sceneFile.c_str(),
+              options.from, options.segment, sizeof(Real) == 4 ? "float" : "double");
+  for (int threads : options.threads) {
+    omp_set_num_threads(threads);
+    World world = buildWorld(scene);
+    advanceTo(world, options.from);
+    world.times = StageTimes{};
+    const std::uint64_t stepsBefore = world.steps, particleStepsBefore = world.particleSteps;
+    const std::size_t particlesBefore = world.particles.size();
+    const double start = omp_get_wtime();
+    advanceTo(world, options.from + options.segment);
+    const double wall = omp_get_wtime() - start;
+    const double perFrame = wall / (options.segment * 30);
+    const double rate = double(world.particleSteps - particleStepsBefore) / wall;
+    const std::uint64_t steps = world.steps - stepsBefore;
+    std::printf("threads %d: %zu -> %zu particles, %llu steps in %.2f s: %.2f s per frame (1/30 s), "
+                "%.3f M particle-steps/s\n  %s\n",
+                threads, particlesBefore, world.particles.size(), (unsigned long long)steps, wall, perFrame,
+                rate * 1e-6, describeStageSplit(world.times).c_str());
+    const StageTimes& t = world.times;
+    results.push_back({{"scene", options.sceneFile},
+                       {"threads", threads},
+                       {"particles", world.particles.size()},
+                       {"steps", steps},
+                       {"seconds", wall},
+                       {"secondsPerFrame", perFrame},
+                       {"particleStepsPerSecond", rate},
+                       {"stageSeconds",
+                        {{"neighbours", t.neighbours},
+                         {"porous", t.porous},
+                         {"density", t.density},
+                         {"forces", t.forces},
+                         {"granular", t.granular},
+                         {"integration", t.integration},
+                         {"emission", t.emission}}}});
+  }
+  if (!options.jsonFile.empty()) std::ofstream(options.jsonFile) << results.dump(2) << "\n";
+  return 0;
+}
+
 int runBench(const BenchOptions& options) {
+  if (!options.sceneFile.empty()) return runSceneBench(options);
   const Scene scene = benchScene(options.particles);
   nlohmann::ordered_json results = nlohmann::ordered_json::array();
   std::printf("silt bench: WCSPH water block in a tank, %s precision\n", sizeof(Real) == 4 ? "float" : "double");
@@ -61,14 +106,11 @@ int runBench(const BenchOptions& options) {
     if (baseline == 0) baseline = rate;
     const double neighbours = double(world.fluidNeighbours.totalPairs()) / double(world.particles.size()) - 1;
     const StageTimes& t = world.times;
-    const double sum = t.total();
     std::printf(
         "threads %d: %zu particles, %.1f neighbours each, %d steps in %.3f s: %.3f M particle-steps/s "
-        "(%.2fx of the first)\n  per step: %.2f ms = neighbours %.1f%%, density+pressure %.1f%%, forces %.1f%%, "
-        "integration %.1f%%, emit/remove %.1f%%\n",
+        "(%.2fx of the first)\n  per step: %.2f ms = %s\n",
         threads, world.particles.size(), neighbours, options.steps, wall, rate * 1e-6, rate / baseline,
-        1e3 * wall / options.steps, 100 * t.neighbours / sum, 100 * t.density / sum, 100 * t.forces / sum,
-        100 * t.integration / sum, 100 * t.emission / sum);
+        1e3 * wall / options.steps, describeStageSplit(t).c_str());
     results.push_back({{"threads", threads},
                        {"particles", world.particles.size()},
                        {"neighboursPerParticle", neighbours},

@@ -72,15 +72,10 @@ int runCommand(const RunOptions& o) {
     });
     progress.finish();
     const double wall = omp_get_wtime() - start;
-    const StageTimes& t = world.times;
-    const double sum = t.total() > 0 ? t.total() : 1;
     if (!o.quiet)
-      std::fprintf(stderr,
-                   "done: %llu steps in %s, %.2f M particle-steps/s; neighbours %.0f%%, density %.0f%%, forces %.0f%%, "
-                   "integration %.0f%%, emit/remove %.0f%%\n",
-                   (unsigned long long)world.steps, formatDuration(wall).c_str(),
-                   wall > 0 ? 1e-6 * double(world.particleSteps) / wall : 0.0, 100 * t.neighbours / sum,
-                   100 * t.density / sum, 100 * t.forces / sum, 100 * t.integration / sum, 100 * t.emission / sum);
+      std::fprintf(stderr, "done: %llu steps in %s, %.2f M particle-steps/s; %s\n", (unsigned long long)world.steps,
+                   formatDuration(wall).c_str(), wall > 0 ? 1e-6 * double(world.particleSteps) / wall : 0.0,
+                   describeStageSplit(world.times).c_str());
   } catch (const SimulationError& e) {
     std::fprintf(stderr, "\nsilt: simulation failed: %s\n", e.what());
     return kExitSimulationFailed;
@@ -118,6 +113,12 @@ int main(int argc, char** argv) {
   benchApp->add_option("--warmup", bench.warmupSteps, "Untimed steps first")->check(CLI::Range(0, 100000));
   benchApp->add_option("--threads", bench.threads, "Thread counts to measure, e.g. --threads 1 2")->take_all();
   benchApp->add_option("--json", bench.jsonFile, "Also write the results to this JSON file");
+  benchApp->add_option("--scene", bench.sceneFile, "Time a segment of this scene instead of the water block");
+  benchApp->add_option("--set", bench.sets, "Override a scene value (with --scene), as for run")->take_all();
+  benchApp->add_option("--from", bench.from, "With --scene: simulated seconds run untimed first")
+      ->check(CLI::NonNegativeNumber);
+  benchApp->add_option("--segment", bench.segment, "With --scene: simulated seconds timed (default 0.2)")
+      ->check(CLI::PositiveNumber);
 
   try {
     app.parse(argc, argv);
@@ -126,6 +127,19 @@ int main(int argc, char** argv) {
     return code == 0 ? 0 : kExitBadInput;
   }
   if (*runApp) return runCommand(run);
-  if (*benchApp) return silt::runBench(bench);
+  if (*benchApp) {
+    try {
+      return silt::runBench(bench);
+    } catch (const silt::SceneError& e) {
+      std::fprintf(stderr, "silt: error: %s\n", e.what());
+      return kExitBadInput;
+    } catch (const silt::MeshError& e) {
+      std::fprintf(stderr, "silt: error: %s (mesh of scene %s)\n", e.what(), bench.sceneFile.c_str());
+      return kExitBadInput;
+    } catch (const silt::SimulationError& e) {
+      std::fprintf(stderr, "silt: simulation failed: %s\n", e.what());
+      return kExitSimulationFailed;
+    }
+  }
   return 0;
 }

@@ -3,6 +3,7 @@
 #include <omp.h>
 
 #include <cmath>
+#include <cstdio>
 #include <sstream>
 
 #include "silt/boundary/stickiness.h"
@@ -68,17 +69,26 @@ void granularStages(World& world, Real dt) {
   projectRigidClusters(ps, world.clusterCount, Real(0.5) * world.params.spacing);
 }
 
-void integrate(World& world, Real dt) {
+// Water in sand (physics.md sec. 6 and 7.1 step 2): Darcy flow between sand
+// particles, absorption of touching water, emission from oversaturated
+// surface sand; each followed by the saturation -> material laws.
+void porousStages(World& world, Real dt) {
   ParticleStore& ps = world.particles;
-  const std::size_t n = ps.size();
-  // Symplectic Euler: velocity first, then position with the new velocity.
-#pragma omp parallel for schedule(static)
-  for (std::size_t i = 0; i < n; ++i) ps.velocity[i] += dt * ps.acceleration[i];
-  if (world.hasSand) granularStages(world, dt);
-  if (world.params.xsph > 0)
-    applyXsph(ps, world.fluidNeighbours, world.kernel, world.params.xsph, world.velocityCorrection);
-#pragma omp parallel for schedule(static)
-  for (std::size_t i = 0; i < n; ++i) ps.position[i] += dt * ps.velocity[i];
+  const SimulationParams& p = world.params;
+  diffuseStoredWater(ps, world.fluidNeighbours, world.kernel, world.materials, darcyParams(p), dt, world.porous);
+  updateMaterialLaws(ps, world.materials, p.waterDensity, p.bulkVolume);
+  if (p.waterMaterial < 0) return;
+  absorbWater(ps, world.fluidNeighbours, world.kernel, world.materials,
+              {p.waterMaterial, p.waterDensity, p.bulkVolume, p.minFluidMass}, dt, world.absorbedFlags,
+              world.absorption);
+  updateMaterialLaws(ps, world.materials, p.waterDensity, p.bulkVolume);
+  const EmissionResult e = emitWater(
+      ps, world.fluidNeighbours, world.boundary, world.boundaryNeighbours, world.kernel, world.materials,
+      {p.waterMaterial, p.waterDensity, p.bulkVolume, p.spacing, world.materials[p.waterMaterial].particleMass},
+      world.emission);
+  world.ledger.sandEmittedCount += e.spawned;
+  world.ledger.sandMergedCount += e.merged;
+  world.ledger.sandEmittedMass += e.mass;
 }
 
 }  // namespace
@@ -103,10 +113,17 @@ Real chooseTimeStep(const World& world) {
   return dt;
 }
 
+// One time step, the stages in the order of physics.md sec. 7.1.
 void step(World& world, Real dt) {
   ParticleStore& ps = world.particles;
   const SimulationParams& p = world.params;
-  double t0 = omp_get_wtime();
+  StageTimes& times = world.times;
+  double clock = omp_get_wtime();
+  auto lap = [&clock](double& stage) {
+    const double now = omp_get_wtime();
+    stage += now - clock;
+    clock = now;
+  };
 
   if (world.steps % std::uint64_t(p.reorderEvery) == 0)
     ps.permute(mortonOrder(ps.position, p.domainMin, p.supportRadius));
@@ -114,51 +131,57 @@ void step(World& world, Real dt) {
   findNeighbours(world.grid, ps.position, p.supportRadius, world.fluidNeighbours);
   findNeighbours(world.boundary.grid, ps.position, p.supportRadius, world.boundaryNeighbours);
   transposeNeighbours(world.boundaryNeighbours, world.boundary.size(), world.boundaryToFluid);
-  double t1 = omp_get_wtime();
-  world.times.neighbours += t1 - t0;
+  lap(times.neighbours);
 
-  if (world.hasSand) {
-    diffuseStoredWater(ps, world.fluidNeighbours, world.kernel, world.materials, darcyParams(p), dt, world.porous);
-    updateMaterialLaws(ps, world.materials, p.waterDensity, p.bulkVolume);
-    absorbWater(ps, world.fluidNeighbours, world.kernel, world.materials,
-                {p.waterMaterial, p.waterDensity, p.bulkVolume, p.minFluidMass}, dt, world.absorbedFlags,
-                world.absorption);
-    updateMaterialLaws(ps, world.materials, p.waterDensity, p.bulkVolume);
-    if (p.waterMaterial >= 0) {
-      const EmissionResult e = emitWater(ps, world.fluidNeighbours, world.boundary, world.boundaryNeighbours,
-                                         world.kernel, world.materials,
-                                         {p.waterMaterial, p.waterDensity, p.bulkVolume, p.spacing,
-                                          world.materials[p.waterMaterial].particleMass},
-                                         world.emission);
-      world.ledger.sandEmittedCount += e.spawned;
-      world.ledger.sandMergedCount += e.merged;
-      world.ledger.sandEmittedMass += e.mass;
-    }
-  }
+  if (world.hasSand) porousStages(world, dt);
   updateMaterialLaws(ps, world.materials, p.waterDensity, p.bulkVolume);
+  lap(times.porous);
+
   computeDensity(ps, world.fluidNeighbours, world.boundary, world.boundaryNeighbours, world.kernel, world.materials);
   computePressure(ps, world.materials);
   extrapolateBoundaryPressure(world.boundary, ps.position, ps.density, ps.pressure, world.boundaryToFluid,
                               world.kernel, p.gravity);
-  double t2 = omp_get_wtime();
-  world.times.density += t2 - t1;
+  lap(times.density);
 
   computeFluidAccelerations(ps, world.fluidNeighbours, world.boundary, world.boundaryNeighbours, world.kernel,
                             world.materials, {p.gravity, p.smoothingLength, p.speedOfSound, p.artificialViscosity});
-  double t3 = omp_get_wtime();
-  world.times.forces += t3 - t2;
+  lap(times.forces);
 
-  integrate(world, dt);
-  double t4 = omp_get_wtime();
-  world.times.integration += t4 - t3;
+  // Symplectic Euler: the predicted velocity v*, the sand stages on it, then positions.
+  const std::size_t n = ps.size();
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) ps.velocity[i] += dt * ps.acceleration[i];
+  lap(times.integration);
+  if (world.hasSand) granularStages(world, dt);
+  lap(times.granular);
+  if (p.xsph > 0) applyXsph(ps, world.fluidNeighbours, world.kernel, p.xsph, world.velocityCorrection);
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) ps.position[i] += dt * ps.velocity[i];
+  lap(times.integration);
 
-  world.particleSteps += ps.size();
+  world.particleSteps += n;
   const double tNew = world.time + dt;
   emitAndRemove(world, world.time, tNew);
   world.time = tNew;
   ++world.steps;
   world.lastTimeStep = dt;
-  world.times.emission += omp_get_wtime() - t4;
+  lap(times.emission);
+}
+
+std::string describeStageSplit(const StageTimes& t) {
+  const double total = t.total() > 0 ? t.total() : 1;
+  const std::pair<const char*, double> stages[] = {
+      {"neighbours", t.neighbours}, {"porous", t.porous},           {"density", t.density},
+      {"forces", t.forces},         {"granular", t.granular},       {"integration", t.integration},
+      {"emit/remove", t.emission}};
+  std::string out;
+  char buffer[64];
+  for (const auto& [name, seconds] : stages) {
+    if (seconds <= 0) continue;
+    std::snprintf(buffer, sizeof buffer, "%s%s %.0f%%", out.empty() ? "" : ", ", name, 100 * seconds / total);
+    out += buffer;
+  }
+  return out;
 }
 
 void advanceTo(World& world, double endTime) {

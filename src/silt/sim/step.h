@@ -2,6 +2,7 @@
 // One adaptive time step of the whole system, and the loop that lands on
 // frame times.
 #include <stdexcept>
+#include <string>
 
 #include "silt/sim/world.h"
 
@@ -18,9 +19,13 @@ class SimulationError : public std::runtime_error {
 // sound-speed CFL, force (0.25 sqrt(h/|a|)), viscosity (0.125 h^2/nu).
 Real chooseTimeStep(const World& world);
 
-// Neighbours, density, pressure, forces, integration, emission and domain
-// removal; in that order (physics.md sec. 7.1 for the water part).
+// Neighbours; porous flow, absorption and emission; density and pressure;
+// forces; predicted velocity, then the sand stages on it; positions;
+// emitters and domain removal (physics.md sec. 7.1).
 void step(World& world, Real dt);
+
+// "neighbours 40%, porous 5%, ..." for the stages that took any time.
+std::string describeStageSplit(const StageTimes& times);
 
 // Steps until world.time == endTime exactly, shortening the last steps.
 void advanceTo(World& world, double endTime);

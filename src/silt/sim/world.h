@@ -45,9 +45,16 @@ struct MassLedger {
   double sandEmittedMass = 0;          // kg of water the sand gave back
 };
 
+// Wall-clock seconds per stage of the step, summed over steps.
 struct StageTimes {
-  double neighbours = 0, density = 0, forces = 0, integration = 0, emission = 0;
-  double total() const { return neighbours + density + forces + integration + emission; }
+  double neighbours = 0;   // grid, neighbour lists, Morton reorder
+  double porous = 0;       // Darcy flow, absorption, emission, saturation laws
+  double density = 0;      // density, Tait pressure, wall pressure
+  double forces = 0;       // pressure, viscosity, gravity, wall forces
+  double granular = 0;     // wall friction, stickiness, rigid test, friction stress, rigid clusters
+  double integration = 0;  // velocity and position update, XSPH
+  double emission = 0;     // emitters, added and removed particles
+  double total() const { return neighbours + porous + density + forces + granular + integration + emission; }
 };
 
 struct World {
