@@ -5,6 +5,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "silt/sim/step.h"
 #include "test_support.h"
 
 using namespace silt;
@@ -85,4 +86,27 @@ TEST(SceneParser, DefaultsAndOverrides) {
 TEST(SceneParser, OverrideOfMissingIndexIsAnError) {
   EXPECT_THROW(loadScene(test::sourcePath("scenes/dam_break.json"), {"bodies.5.velocity=[1,0,0]"}), SceneError);
   EXPECT_THROW(loadScene(test::sourcePath("scenes/dam_break.json"), {"novalue"}), SceneError);
+}
+
+// Every shipped scene parses, builds and takes a step (the paper's scenes at a
+// preview spacing, so that the test is quick); the documented list in
+// docs/scenes.md names each of them.
+TEST(ShippedScenes, EveryOneBuildsAndSteps) {
+  std::ifstream doc(test::sourcePath("docs/scenes.md"));
+  std::stringstream docText;
+  docText << doc.rdbuf();
+  int count = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(test::sourcePath("scenes"))) {
+    if (entry.path().extension() != ".json") continue;
+    const std::string name = entry.path().filename().string();
+    SCOPED_TRACE(name);
+    EXPECT_NE(docText.str().find("`" + name + "`"), std::string::npos) << "docs/scenes.md must describe it";
+    World w = test::loadWorld("scenes/" + name, {"simulation.particleSpacing=0.01"});
+    EXPECT_TRUE(w.particles.size() > 0 || !w.emitters.empty());
+    const double t = 0.01;
+    EXPECT_NO_THROW(advanceTo(w, t));
+    EXPECT_EQ(w.time, t);
+    ++count;
+  }
+  EXPECT_GE(count, 10);
 }

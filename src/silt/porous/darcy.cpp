@@ -49,6 +49,8 @@ void diffuseStoredWater(ParticleStore& particles, const NeighbourLists& neighbou
   }
   // Q_ij, the same expression from either side with the sign flipped.
   auto pairFlux = [&](std::size_t i, std::uint32_t j) -> Real {
+    // Dry pairs exchange nothing (k_r = 0 upwind): most of a dry pile, skipped cheaply.
+    if (particles.saturation[i] <= 0 && particles.saturation[j] <= 0) return 0;
     const MaterialParams &mi = materials[mat[i]], &mj = materials[mat[j]];
     const Vec3 xij = x[i] - x[j];
     const Real r2 = xij.squaredNorm();
@@ -70,7 +72,8 @@ void diffuseStoredWater(ParticleStore& particles, const NeighbourLists& neighbou
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < n; ++i) {
     Real out = 0;
-    forEachSandNeighbour(i, [&](std::uint32_t j) { out += std::max(Real(0), pairFlux(i, j)); });
+    if (particles.saturation[i] > 0)  // a dry particle gives nothing
+      forEachSandNeighbour(i, [&](std::uint32_t j) { out += std::max(Real(0), pairFlux(i, j)); });
     const double available = particles.storedWater[i];
     scratch.limiter[i] = double(out) * dt > available ? Real(available / (double(out) * dt)) : Real(1);
   }

@@ -2,6 +2,7 @@
 
 #include "silt/boundary/sampling.h"
 #include "silt/fluid/tait.h"
+#include "silt/porous/darcy.h"
 #include "silt/scene/fill.h"
 #include "silt/scene/scene_parser.h"
 #include "silt/sim/world.h"
@@ -188,6 +189,8 @@ World buildWorld(const Scene& sceneIn) {
 
   for (std::size_t k = 0; k < scene.emitters.size(); ++k)
     world.emitters.push_back(makeEmitter(scene.emitters[k], dx, std::uint64_t(sim.seed), k));
+  // Saturation, cohesion, friction and viscosity from the initial stored water, so frame 0 shows them.
+  updateMaterialLaws(world.particles, world.materials, p.waterDensity, p.bulkVolume);
   return world;
 }
 
