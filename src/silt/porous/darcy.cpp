@@ -62,18 +62,19 @@ void diffuseStoredWater(ParticleStore& particles, const NeighbourLists& neighbou
     return -params.waterDensity * 2 * permeability * relative / params.waterViscosity * dPhi * v2 * xDotGrad /
            (r2 + epsilon);
   };
-  // Calls f(j) for the sand neighbours j != i of a sand particle i.
-  auto forEachSandNeighbour = [&](std::size_t i, auto&& f) {
-    if (!materials[mat[i]].isSand) return;
-    for (std::uint32_t k = neighbours.begin(i); k < neighbours.end(i); ++k)
-      if (const std::uint32_t j = neighbours.index[k]; j != i && materials[mat[j]].isSand) f(j);
-  };
-  // Pass 1: the positivity limiter of each donor, from its total outflow.
+  // Pass 1: every pair flux of i's list, kept for pass 2, and the
+  // positivity limiter of each donor from its total outflow.
+  scratch.pairFlux.resize(neighbours.index.size());
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < n; ++i) {
     Real out = 0;
-    if (particles.saturation[i] > 0)  // a dry particle gives nothing
-      forEachSandNeighbour(i, [&](std::uint32_t j) { out += std::max(Real(0), pairFlux(i, j)); });
+    const bool sand = materials[mat[i]].isSand;
+    for (std::uint32_t k = neighbours.begin(i); k < neighbours.end(i); ++k) {
+      const std::uint32_t j = neighbours.index[k];
+      const Real q = sand && j != i && materials[mat[j]].isSand ? pairFlux(i, j) : Real(0);
+      scratch.pairFlux[k] = q;
+      out += std::max(Real(0), q);
+    }
     const double available = particles.storedWater[i];
     scratch.limiter[i] = double(out) * dt > available ? Real(available / (double(out) * dt)) : Real(1);
   }
@@ -81,10 +82,10 @@ void diffuseStoredWater(ParticleStore& particles, const NeighbourLists& neighbou
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < n; ++i) {
     double net = 0;
-    forEachSandNeighbour(i, [&](std::uint32_t j) {
-      const Real q = pairFlux(i, j);
-      net += double(q > 0 ? scratch.limiter[i] * q : scratch.limiter[j] * q);
-    });
+    for (std::uint32_t k = neighbours.begin(i); k < neighbours.end(i); ++k) {
+      const Real q = scratch.pairFlux[k];
+      if (q != 0) net += double(q > 0 ? scratch.limiter[i] * q : scratch.limiter[neighbours.index[k]] * q);
+    }
     scratch.change[i] = -double(dt) * net;
   }
 #pragma omp parallel for schedule(static)

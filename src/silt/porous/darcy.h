@@ -15,6 +15,7 @@ struct PorousScratch {
   std::vector<Real> potential;   // Phi_i = k_p S_i + k_o max(0, S_i - 1) - rho_w g . x_i
   std::vector<Real> limiter;     // alpha_i = min(1, m_f / (dt Out_i))
   std::vector<double> change;  // double, so that the antisymmetric exchange sums to zero to rounding
+  std::vector<Real> pairFlux;  // Q_ij per neighbour-list slot, computed once per step
 };
 
 struct DarcyParams {
