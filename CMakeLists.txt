@@ -57,6 +57,7 @@ add_library(silt_core STATIC
   src/silt/io/atomic_file.cpp
   src/silt/io/frame.cpp
   src/silt/io/stats.cpp
+  src/silt/io/checkpoint.cpp
   src/silt/io/output_directory.cpp
 )
 target_include_directories(silt_core PUBLIC src ${CMAKE_BINARY_DIR}/generated)

@@ -14,6 +14,7 @@ add_executable(silt_tests
   test_boundaries.cpp
   test_granular.cpp
   test_porous.cpp
+  test_checkpoint.cpp
 )
 target_link_libraries(silt_tests PRIVATE silt_core GTest::gtest)
 target_compile_definitions(silt_tests PRIVATE

@@ -142,3 +142,44 @@ TEST(Validation, MoistColumnStandsDryCollapsesSaturatedSlumps) {
   EXPECT_LT(saturated.top, dry.top - 2 * dx) << "saturated sand must slump lower than dry";
   EXPECT_GT(saturated.front, dry.front) << "and spread further";
 }
+
+// A moist (S = S', c_wet = 500 Pa) 4 cm block thrown along the floor at
+// 0.6 m/s slides, is stopped by the wall's Coulomb friction (mu = 0.6, about
+// 3 cm) and keeps its shape: over 0.5 s no distance between two of its
+// particles changes by more than 1 % of the block's size (a rigid motion,
+// rotation included, keeps every distance).
+// DISABLED: it fails today. The block stops after 2.6 cm but its bottom layer
+// sinks 2.7 mm (half a spacing) into the floor and it splits into two
+// clusters; distances change by up to 7 mm (19 %). Run it with
+// --gtest_also_run_disabled_tests; see docs/validation.md.
+TEST(Validation, DISABLED_RigidBlockSlidesAndKeepsItsShape) {
+  World w = test::loadWorld("tests/data/sliding_block.json");
+  const std::size_t n = w.particles.size();
+  auto byId = [&]() {
+    std::vector<Vec3d> x(n);
+    for (std::size_t i = 0; i < n; ++i) x[w.particles.id[i]] = w.particles.position[i].cast<double>();
+    return x;
+  };
+  const std::vector<Vec3d> start = byId();
+  advanceTo(w, 0.5);
+  ASSERT_EQ(w.particles.size(), n);
+  const std::vector<Vec3d> end = byId();
+  double worst = 0;
+  for (std::size_t a = 0; a < n; ++a)
+    for (std::size_t b = a + 1; b < n; ++b)
+      worst = std::max(worst, std::abs((end[a] - end[b]).norm() - (start[a] - start[b]).norm()));
+  Vec3d centre0 = Vec3d::Zero(), centre1 = Vec3d::Zero();
+  for (std::size_t k = 0; k < n; ++k) {
+    centre0 += start[k] / double(n);
+    centre1 += end[k] / double(n);
+  }
+  const double size = 0.04;
+  RecordProperty("worstDistanceChange", std::to_string(worst / size));
+  RecordProperty("slide", std::to_string(centre1[0] - centre0[0]));
+  EXPECT_LT(worst, 0.01 * size);
+  // It moved and stopped: v^2 / (2 mu g) = 3.1 cm for Coulomb friction on the floor.
+  EXPECT_GT(centre1[0] - centre0[0], 0.01);
+  double speed = 0;
+  for (std::size_t i = 0; i < n; ++i) speed = std::max(speed, double(w.particles.velocity[i].norm()));
+  EXPECT_LT(speed, 0.01);
+}

@@ -3,6 +3,7 @@
 #include <omp.h>
 
 #include <CLI/CLI.hpp>
+#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <string>
@@ -11,6 +12,7 @@
 #include "silt/app/bench.h"
 #include "silt/app/progress.h"
 #include "silt/boundary/mesh.h"
+#include "silt/io/checkpoint.h"
 #include "silt/io/output_directory.h"
 #include "silt/scene/scene_parser.h"
 #include "silt/sim/run.h"
@@ -25,11 +27,19 @@ constexpr int kExitSimulationFailed = 3;
 struct RunOptions {
   std::string sceneFile;
   std::string outputDir;
+  std::string resumeDir;
   int threads = 0;
   std::vector<std::string> sets;
   double endTime = -1;
   bool quiet = false;
 };
+
+constexpr int kExitInterrupted = 130;  // 128 + SIGINT, as shells report it
+
+// Set by SIGINT/SIGTERM, read between steps. A signal handler may only touch
+// a volatile sig_atomic_t, hence this one piece of global state.
+volatile std::sig_atomic_t gStopSignal = 0;
+extern "C" void onStopSignal(int signal) { gStopSignal = signal; }
 
 int runCommand(const RunOptions& o) {
   using namespace silt;
@@ -37,47 +47,87 @@ int runCommand(const RunOptions& o) {
   const int threads = omp_get_max_threads();
   std::vector<std::string> overrides = o.sets;
   if (o.endTime >= 0) overrides.push_back("simulation.endTime=" + std::to_string(o.endTime));
+  const bool resuming = !o.resumeDir.empty();
+  if (resuming == !o.sceneFile.empty()) {
+    std::fprintf(stderr, "silt: error: give either a scene file or --resume DIR\n");
+    return kExitBadInput;
+  }
+  const std::string dir = resuming ? o.resumeDir
+                          : !o.outputDir.empty()
+                              ? o.outputDir
+                              : "output/" + std::filesystem::path(o.sceneFile).stem().string();
+  const std::string checkpointPath = dir + "/checkpoint.silt";
 
   // Everything that can reject the input happens before the first file is written.
   World world;
+  int firstFrame = 0;
   try {
-    world = buildWorld(loadScene(o.sceneFile, overrides));
+    if (resuming) {
+      // The resolved scene of the stopped run, and its evolving state.
+      world = buildWorld(loadRunScene(dir + "/run.json", overrides));
+      firstFrame = readCheckpoint(checkpointPath, world) + 1;
+    } else {
+      world = buildWorld(loadScene(o.sceneFile, overrides));
+    }
   } catch (const SceneError& e) {
     std::fprintf(stderr, "silt: error: %s\n", e.what());
     return kExitBadInput;
   } catch (const MeshError& e) {
     std::fprintf(stderr, "silt: error: %s (mesh of scene %s)\n", e.what(), o.sceneFile.c_str());
     return kExitBadInput;
+  } catch (const CheckpointError& e) {
+    std::fprintf(stderr, "silt: error: %s\n", e.what());
+    return kExitBadInput;
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "silt: error: %s: %s\n", o.sceneFile.c_str(), e.what());
+    std::fprintf(stderr, "silt: error: %s: %s\n", resuming ? dir.c_str() : o.sceneFile.c_str(), e.what());
     return kExitBadInput;
   }
-  const std::string dir =
-      o.outputDir.empty() ? "output/" + std::filesystem::path(o.sceneFile).stem().string() : o.outputDir;
   const FrameSchedule schedule{world.scene.output.fps, world.scene.simulation.endTime};
+  const int checkpointEvery = world.scene.output.checkpointEvery;
   if (!o.quiet)
-    std::fprintf(stderr, "silt %s: %s -> %s: %zu particles, %zu boundary samples, c = %.3g m/s, %d frames, %d threads\n",
-                 kVersion, o.sceneFile.c_str(), dir.c_str(), world.particles.size(), world.boundary.size(),
-                 double(world.params.speedOfSound), schedule.frameCount(), threads);
+    std::fprintf(stderr, "silt %s: %s -> %s: %zu particles, %zu boundary samples, c = %.3g m/s, %d frames, %d threads%s\n",
+                 kVersion, resuming ? (dir + "/run.json").c_str() : o.sceneFile.c_str(), dir.c_str(),
+                 world.particles.size(), world.boundary.size(), double(world.params.speedOfSound),
+                 schedule.frameCount(), threads,
+                 resuming ? (", resumed at t = " + std::to_string(world.time) + " s").c_str() : "");
+  std::signal(SIGINT, onStopSignal);
+  std::signal(SIGTERM, onStopSignal);
+  int lastFrame = firstFrame - 1;
   try {
-    OutputDirectory out(dir, world.scene.output.formats);
-    out.writeRunInfo(world, threads);
+    OutputDirectory out(dir, world.scene.output.formats, resuming ? firstFrame : 0, schedule.fps);
+    if (!resuming) out.writeRunInfo(world, threads);
     ProgressReporter progress(o.quiet);
     const double start = omp_get_wtime();
-    runFrames(world, schedule, [&](const World& w, int frame) {
-      const double wall = omp_get_wtime() - start;
-      out.writeFrame(w, frame, wall);
-      progress.update({w.time, schedule.endTime, frame, schedule.frameCount(), (unsigned long long)w.steps,
-                       w.lastTimeStep, w.particles.size(), wall > 0 ? double(w.particleSteps) / wall : 0.0, wall});
-    });
+    const std::uint64_t particleStepsBefore = world.particleSteps;
+    const bool finished = runFrames(
+        world, schedule,
+        [&](const World& w, int frame) {
+          const double wall = omp_get_wtime() - start;
+          out.writeFrame(w, frame, wall);
+          lastFrame = frame;
+          if (checkpointEvery > 0 && frame > 0 && frame % checkpointEvery == 0) writeCheckpoint(w, frame, checkpointPath);
+          progress.update({w.time, schedule.endTime, frame, schedule.frameCount(), (unsigned long long)w.steps,
+                           w.lastTimeStep, w.particles.size(),
+                           wall > 0 ? double(w.particleSteps - particleStepsBefore) / wall : 0.0, wall});
+        },
+        firstFrame, [] { return gStopSignal != 0; });
     progress.finish();
+    if (!finished) {
+      writeCheckpoint(world, lastFrame, checkpointPath);
+      std::fprintf(stderr, "silt: stopped by signal %d at t = %.6g s; checkpoint %s. Continue with: silt run --resume %s\n",
+                   int(gStopSignal), world.time, checkpointPath.c_str(), dir.c_str());
+      return kExitInterrupted;
+    }
     const double wall = omp_get_wtime() - start;
     if (!o.quiet)
       std::fprintf(stderr, "done: %llu steps in %s, %.2f M particle-steps/s; %s\n", (unsigned long long)world.steps,
-                   formatDuration(wall).c_str(), wall > 0 ? 1e-6 * double(world.particleSteps) / wall : 0.0,
+                   formatDuration(wall).c_str(),
+                   wall > 0 ? 1e-6 * double(world.particleSteps - particleStepsBefore) / wall : 0.0,
                    describeStageSplit(world.times).c_str());
   } catch (const SimulationError& e) {
     std::fprintf(stderr, "\nsilt: simulation failed: %s\n", e.what());
+    if (std::filesystem::exists(checkpointPath))
+      std::fprintf(stderr, "silt: the last good checkpoint is %s\n", checkpointPath.c_str());
     return kExitSimulationFailed;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "\nsilt: error: %s\n", e.what());
@@ -96,7 +146,9 @@ int main(int argc, char** argv) {
 
   RunOptions run;
   CLI::App* runApp = app.add_subcommand("run", "Simulate a scene and write frames, stats.jsonl and run.json");
-  runApp->add_option("scene", run.sceneFile, "Scene file (JSON, see docs/scene-format.md)")->required();
+  runApp->add_option("scene", run.sceneFile, "Scene file (JSON, see docs/scene-format.md)");
+  runApp->add_option("--resume", run.resumeDir,
+                     "Continue the stopped run in this output folder from its checkpoint.silt (no scene file)");
   runApp->add_option("-o,--output", run.outputDir, "Output folder (default: output/<scene name>)");
   runApp->add_option("--threads", run.threads, "Worker threads (default: all cores)")->check(CLI::Range(1, 1024));
   runApp->add_option("--set", run.sets,

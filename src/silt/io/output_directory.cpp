@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <stdexcept>
 
 #include "silt/io/atomic_file.h"
@@ -12,12 +13,23 @@
 
 namespace silt {
 
-OutputDirectory::OutputDirectory(std::string path, std::vector<std::string> formats)
+OutputDirectory::OutputDirectory(std::string path, std::vector<std::string> formats, int resumeFrame, double fps)
     : path_(std::move(path)), formats_(std::move(formats)) {
   std::error_code error;
   std::filesystem::create_directories(path_, error);
   if (error) throw std::runtime_error(path_ + ": cannot create the output folder: " + error.message());
-  stats_ = std::fopen((path_ + "/stats.jsonl").c_str(), "w");
+  const std::string statsPath = path_ + "/stats.jsonl";
+  if (resumeFrame > 0) {
+    // Keep the lines of the frames before the resumed one (a run stopped
+    // after its checkpoint may have written a few more).
+    std::ifstream in(statsPath);
+    std::string line, kept;
+    for (int k = 0; k < resumeFrame && std::getline(in, line); ++k) kept += line + "\n";
+    writeFileAtomically(statsPath, kept);
+    if (std::find(formats_.begin(), formats_.end(), "vtu") != formats_.end())
+      for (int k = 0; k < resumeFrame; ++k) vtuFrames_.emplace_back(k / fps, frameName(k, "vtu"));
+  }
+  stats_ = std::fopen(statsPath.c_str(), resumeFrame > 0 ? "a" : "w");
   if (!stats_) throw std::runtime_error(path_ + "/stats.jsonl: cannot open for writing");
 }
 

@@ -12,7 +12,10 @@ namespace silt {
 class OutputDirectory {
  public:
   // Creates the folder (and parents). Throws std::runtime_error if it cannot.
-  OutputDirectory(std::string path, std::vector<std::string> formats);
+  // With resumeFrame > 0 it continues a run: stats.jsonl is cut to the lines
+  // of frames before resumeFrame and appended to, and particles.pvd lists
+  // the vtu frames already there (frame k at k / fps).
+  OutputDirectory(std::string path, std::vector<std::string> formats, int resumeFrame = 0, double fps = 30);
   ~OutputDirectory();
   OutputDirectory(const OutputDirectory&) = delete;
   OutputDirectory& operator=(const OutputDirectory&) = delete;

@@ -98,7 +98,9 @@ OrderedJson sceneToJson(const Scene& scene) {
     boundaries.push_back(o);
   }
   j["boundaries"] = boundaries;
-  j["output"] = {{"fps", scene.output.fps}, {"formats", scene.output.formats}};
+  j["output"] = {{"fps", scene.output.fps},
+                 {"formats", scene.output.formats},
+                 {"checkpointEvery", scene.output.checkpointEvery}};
   return j;
 }
 

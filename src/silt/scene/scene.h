@@ -100,6 +100,7 @@ struct SimulationSpec {
 struct OutputSpec {
   double fps = 30;
   std::vector<std::string> formats{"vtu", "ply"};
+  int checkpointEvery = 10;  // frames between checkpoints (0: none); also on SIGINT/SIGTERM
 };
 
 struct Scene {

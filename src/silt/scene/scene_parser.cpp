@@ -375,6 +375,8 @@ Scene parseScene(const OrderedJson& document, const std::string& file) {
       scene.output.formats.clear();
       for (const auto& item : f) scene.output.formats.push_back(o.checkedString(item, "output.formats", {"vtu", "ply"}));
     }
+    scene.output.checkpointEvery = int(o.number("checkpointEvery", scene.output.checkpointEvery, 0, 1e6,
+                                                "an integer in [0, 1000000] (frames between checkpoints, 0 = none)"));
     o.rejectUnknownKeys();
   }
 
@@ -430,6 +432,22 @@ Scene loadScene(const std::string& file, const std::vector<std::string>& overrid
   }
   for (const auto& o : overrides) applyOverride(document, o, file);
   return parseScene(document, file);
+}
+
+Scene loadRunScene(const std::string& runJson, const std::vector<std::string>& overrides) {
+  std::ifstream in(runJson);
+  if (!in) throw SceneError(runJson + ": cannot open (is this the output folder of a silt run?)");
+  OrderedJson document;
+  try {
+    document = OrderedJson::parse(in);
+  } catch (const nlohmann::json::parse_error& e) {
+    throw SceneError(runJson + ": malformed JSON: " + e.what());
+  }
+  if (!document.is_object() || !document.contains("scene"))
+    throw SceneError(runJson + ": no \"scene\" key (not a silt run.json)");
+  OrderedJson scene = document["scene"];
+  for (const auto& o : overrides) applyOverride(scene, o, runJson);
+  return parseScene(scene, runJson);
 }
 
 }  // namespace silt

@@ -19,6 +19,10 @@ class SceneError : public std::runtime_error {
 // (path with dots, value as JSON or a bare string) applied before validation.
 Scene loadScene(const std::string& file, const std::vector<std::string>& overrides = {});
 
+// The resolved scene of a run (its run.json, key "scene"), for --resume.
+// overrides apply as for loadScene (e.g. a later simulation.endTime).
+Scene loadRunScene(const std::string& runJson, const std::vector<std::string>& overrides = {});
+
 // Validates an already parsed document; file is used in messages and to
 // resolve relative mesh paths.
 Scene parseScene(const OrderedJson& document, const std::string& file);

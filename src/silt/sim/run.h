@@ -14,7 +14,11 @@ struct FrameSchedule {
   double timeOf(int frame) const;
 };
 
-// Calls onFrame(world, k) at t = 0 and at every frame time up to endTime.
-void runFrames(World& world, const FrameSchedule& schedule, const std::function<void(const World&, int)>& onFrame);
+// Calls onFrame(world, k) at t = 0 and at every frame time up to endTime,
+// starting at firstFrame (a resumed run starts after its checkpoint's frame).
+// stop, if given, is asked between steps; when it says yes the loop returns
+// false, leaving the world between two frames (a checkpoint resumes it).
+bool runFrames(World& world, const FrameSchedule& schedule, const std::function<void(const World&, int)>& onFrame,
+               int firstFrame = 0, const std::function<bool()>& stop = {});
 
 }  // namespace silt

@@ -184,8 +184,11 @@ std::string describeStageSplit(const StageTimes& t) {
   return out;
 }
 
-void advanceTo(World& world, double endTime) {
+void advanceTo(World& world, double endTime) { advanceTo(world, endTime, {}); }
+
+bool advanceTo(World& world, double endTime, const std::function<bool()>& stop) {
   while (world.time < endTime) {
+    if (stop && stop()) return false;
     Real dt = chooseTimeStep(world);
     if (dt < world.params.minTimeStep) {
       std::ostringstream s;
@@ -201,6 +204,7 @@ void advanceTo(World& world, double endTime) {
     step(world, dt);
     if (last) world.time = endTime;
   }
+  return true;
 }
 
 }  // namespace silt

@@ -1,6 +1,7 @@
 #pragma once
 // One adaptive time step of the whole system, and the loop that lands on
 // frame times.
+#include <functional>
 #include <stdexcept>
 #include <string>
 
@@ -29,5 +30,8 @@ std::string describeStageSplit(const StageTimes& times);
 
 // Steps until world.time == endTime exactly, shortening the last steps.
 void advanceTo(World& world, double endTime);
+
+// The same, asking stop (if given) before each step; false if it said yes.
+bool advanceTo(World& world, double endTime, const std::function<bool()>& stop);
 
 }  // namespace silt

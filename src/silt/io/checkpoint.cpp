@@ -1,0 +1,172 @@
+#include "silt/io/checkpoint.h"
+
+#include <cstring>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "silt/io/atomic_file.h"
+#include "silt/version.h"
+
+namespace silt {
+namespace {
+
+constexpr char kMagic[8] = {'S', 'I', 'L', 'T', 'C', 'K', 'P', 'T'};
+
+std::uint64_t fnv1a(const char* data, std::size_t size) {
+  std::uint64_t hash = 1469598103934665603ull;
+  for (std::size_t k = 0; k < size; ++k) {
+    hash ^= std::uint8_t(data[k]);
+    hash *= 1099511628211ull;
+  }
+  return hash;
+}
+
+template <typename T>
+void put(std::string& out, const T& value) {
+  out.append(reinterpret_cast<const char*>(&value), sizeof(T));
+}
+
+// Reads from a byte buffer, refusing to run past its end.
+struct Reader {
+  const std::string& bytes;
+  const std::string& path;
+  std::size_t at = 0;
+  void read(void* to, std::size_t size) {
+    if (size > bytes.size() - at) throw CheckpointError(path + ": checkpoint is truncated");
+    std::memcpy(to, bytes.data() + at, size);
+    at += size;
+  }
+  template <typename T>
+  T get() {
+    T value;
+    read(&value, sizeof(T));
+    return value;
+  }
+};
+
+nlohmann::json ledgerToJson(const MassLedger& l) {
+  return {{"emittedCount", l.emittedCount}, {"removedCount", l.removedCount}, {"emittedMass", l.emittedMass},
+          {"removedMass", l.removedMass},   {"initialMass", l.initialMass},   {"initialStoredWater", l.initialStoredWater},
+          {"absorbedCount", l.absorbedCount}, {"sandEmittedCount", l.sandEmittedCount},
+          {"sandMergedCount", l.sandMergedCount}, {"sandEmittedMass", l.sandEmittedMass}};
+}
+
+void ledgerFromJson(const nlohmann::json& j, MassLedger& l) {
+  j.at("emittedCount").get_to(l.emittedCount);
+  j.at("removedCount").get_to(l.removedCount);
+  j.at("emittedMass").get_to(l.emittedMass);
+  j.at("removedMass").get_to(l.removedMass);
+  j.at("initialMass").get_to(l.initialMass);
+  j.at("initialStoredWater").get_to(l.initialStoredWater);
+  j.at("absorbedCount").get_to(l.absorbedCount);
+  j.at("sandEmittedCount").get_to(l.sandEmittedCount);
+  j.at("sandMergedCount").get_to(l.sandMergedCount);
+  j.at("sandEmittedMass").get_to(l.sandEmittedMass);
+}
+
+}  // namespace
+
+std::string encodeCheckpoint(const World& world, int frame) {
+  nlohmann::json header;
+  header["siltVersion"] = kVersion;
+  header["frame"] = frame;
+  header["time"] = world.time;
+  header["steps"] = world.steps;
+  header["particleSteps"] = world.particleSteps;
+  header["lastTimeStep"] = world.lastTimeStep;
+  header["particles"] = world.particles.size();
+  header["nextId"] = world.particles.nextId;
+  header["ledger"] = ledgerToJson(world.ledger);
+  nlohmann::json emitters = nlohmann::json::array();
+  for (const auto& e : world.emitters)
+    emitters.push_back({{"travelled", e.travelled}, {"started", e.started}, {"pendingDrops", e.pendingDrops},
+                        {"randomState", e.randomState}, {"emitted", e.emitted}});
+  header["emitters"] = emitters;
+  const std::string headerText = header.dump();
+
+  std::string out(kMagic, sizeof kMagic);
+  put(out, kCheckpointFormat);
+  put(out, std::uint32_t(sizeof(Real)));
+  put(out, std::uint64_t(headerText.size()));
+  out += headerText;
+  // forEachColumn is not const; the columns are only read here.
+  const_cast<ParticleStore&>(world.particles).forEachColumn([&](auto& column) {
+    const std::uint64_t bytes = column.size() * sizeof(column[0]);
+    put(out, bytes);
+    out.append(reinterpret_cast<const char*>(column.data()), bytes);
+  });
+  put(out, fnv1a(out.data(), out.size()));
+  return out;
+}
+
+void writeCheckpoint(const World& world, int frame, const std::string& path) {
+  writeFileAtomically(path, encodeCheckpoint(world, frame));
+}
+
+int readCheckpoint(const std::string& path, World& world) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw CheckpointError(path + ": cannot open the checkpoint");
+  std::stringstream buffer;
+  buffer << in.rdbuf();
+  const std::string bytes = buffer.str();
+  if (bytes.size() < sizeof kMagic + 24 || std::memcmp(bytes.data(), kMagic, sizeof kMagic) != 0)
+    throw CheckpointError(path + ": not a silt checkpoint");
+  std::uint64_t stored;
+  std::memcpy(&stored, bytes.data() + bytes.size() - sizeof stored, sizeof stored);
+  if (fnv1a(bytes.data(), bytes.size() - sizeof stored) != stored)
+    throw CheckpointError(path + ": checkpoint is damaged (checksum mismatch)");
+  Reader r{bytes, path, sizeof kMagic};
+  const auto format = r.get<std::uint32_t>();
+  if (format != kCheckpointFormat)
+    throw CheckpointError(path + ": checkpoint format " + std::to_string(format) + ", this silt reads format " +
+                          std::to_string(kCheckpointFormat));
+  const auto realSize = r.get<std::uint32_t>();
+  if (realSize != sizeof(Real))
+    throw CheckpointError(path + ": checkpoint of a " + (realSize == 4 ? "float" : "double") +
+                          " build; this silt is " + (sizeof(Real) == 4 ? "float" : "double"));
+  const auto headerSize = r.get<std::uint64_t>();
+  if (headerSize > bytes.size() - r.at) throw CheckpointError(path + ": checkpoint is truncated");
+  std::string headerText(headerSize, '\0');
+  r.read(headerText.data(), headerSize);
+  nlohmann::json header;
+  try {
+    header = nlohmann::json::parse(headerText);
+    if (header.at("siltVersion").get<std::string>() != kVersion)
+      throw CheckpointError(path + ": checkpoint written by silt " + header.at("siltVersion").get<std::string>() +
+                            ", this is silt " + kVersion);
+    if (header.at("emitters").size() != world.emitters.size() ||
+        header.at("ledger").at("emittedCount").size() != world.ledger.emittedCount.size())
+      throw CheckpointError(path + ": checkpoint does not fit the scene (emitters or materials differ)");
+    world.time = header.at("time").get<double>();
+    world.steps = header.at("steps").get<std::uint64_t>();
+    world.particleSteps = header.at("particleSteps").get<std::uint64_t>();
+    world.lastTimeStep = header.at("lastTimeStep").get<double>();
+    ledgerFromJson(header.at("ledger"), world.ledger);
+    for (std::size_t k = 0; k < world.emitters.size(); ++k) {
+      const auto& e = header.at("emitters")[k];
+      EmitterState& s = world.emitters[k];
+      e.at("travelled").get_to(s.travelled);
+      e.at("started").get_to(s.started);
+      e.at("pendingDrops").get_to(s.pendingDrops);
+      e.at("randomState").get_to(s.randomState);
+      e.at("emitted").get_to(s.emitted);
+    }
+  } catch (const nlohmann::json::exception& e) {
+    throw CheckpointError(path + ": checkpoint header is malformed (" + e.what() + ")");
+  }
+  const auto count = header["particles"].get<std::uint64_t>();
+  world.particles.forEachColumn([&](auto& column) {
+    const auto bytesOfColumn = r.get<std::uint64_t>();
+    if (bytesOfColumn != count * sizeof(column[0])) throw CheckpointError(path + ": checkpoint column size mismatch");
+    column.resize(count);
+    r.read(column.data(), bytesOfColumn);
+  });
+  world.particles.nextId = header["nextId"].get<ParticleId>();
+  if (r.at + sizeof stored != bytes.size()) throw CheckpointError(path + ": checkpoint has trailing bytes");
+  for (const MaterialIndex m : world.particles.material)
+    if (m >= world.materials.size()) throw CheckpointError(path + ": checkpoint names a material the scene lacks");
+  return header["frame"].get<int>();
+}
+
+}  // namespace silt

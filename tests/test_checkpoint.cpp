@@ -1,0 +1,114 @@
+// Checkpoints: exact round trip, refusal of damaged files, and a run stopped
+// by SIGINT and resumed giving frames byte-identical to an uninterrupted run.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "silt/io/checkpoint.h"
+#include "silt/sim/step.h"
+#include "test_support.h"
+
+using namespace silt;
+namespace fs = std::filesystem;
+
+namespace {
+int runCommand(const std::string& command) {
+  const int status = std::system((command + " > /dev/null 2>&1").c_str());
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+std::string readBytes(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+fs::path freshDir(const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() / ("silt_checkpoint_" + name);
+  fs::remove_all(dir);
+  return dir;
+}
+}  // namespace
+
+// Encoding the state read back from a checkpoint gives the same bytes, and the
+// restored world steps exactly as the original.
+TEST(Checkpoint, RoundTripIsExactAndStepsIdentically) {
+  World a = test::loadWorld("scenes/pour_on_sand.json", {"simulation.particleSpacing=0.01"});
+  advanceTo(a, 0.15);
+  const fs::path dir = freshDir("roundtrip");
+  fs::create_directories(dir);
+  writeCheckpoint(a, 4, (dir / "c.silt").string());
+  World b = test::loadWorld("scenes/pour_on_sand.json", {"simulation.particleSpacing=0.01"});
+  EXPECT_EQ(readCheckpoint((dir / "c.silt").string(), b), 4);
+  EXPECT_EQ(encodeCheckpoint(b, 4), encodeCheckpoint(a, 4));
+  advanceTo(a, 0.2);
+  advanceTo(b, 0.2);
+  EXPECT_EQ(encodeCheckpoint(b, 6), encodeCheckpoint(a, 6));
+}
+
+TEST(Checkpoint, DamagedTruncatedAndForeignFilesAreRefused) {
+  World a = test::loadWorld("scenes/dam_break.json", {"simulation.particleSpacing=0.02"});
+  const std::string good = encodeCheckpoint(a, 0);
+  const fs::path dir = freshDir("damaged");
+  fs::create_directories(dir);
+  auto refuses = [&](const std::string& bytes, const std::string& reason) {
+    const fs::path path = dir / "c.silt";
+    std::ofstream(path, std::ios::binary) << bytes;
+    World b = test::loadWorld("scenes/dam_break.json", {"simulation.particleSpacing=0.02"});
+    try {
+      readCheckpoint(path.string(), b);
+      ADD_FAILURE() << "accepted a checkpoint that is " << reason;
+    } catch (const CheckpointError& e) {
+      EXPECT_NE(std::string(e.what()).find(reason), std::string::npos) << e.what();
+    }
+  };
+  std::string flipped = good;
+  flipped[good.size() / 2] ^= 0x10;
+  refuses(flipped, "damaged");
+  refuses(good.substr(0, good.size() - 100), "damaged");
+  refuses("not a checkpoint at all, just text", "not a silt checkpoint");
+  // Another scene's state (a different number of materials) does not fit.
+  World sand = test::loadWorld("scenes/pour_on_sand.json", {"simulation.particleSpacing=0.01"});
+  refuses(encodeCheckpoint(sand, 0), "does not fit");
+}
+
+// `silt run` stopped by SIGINT writes a checkpoint and exits with 130;
+// `silt run --resume DIR` continues, and every frame equals, byte for byte,
+// the frame of an uninterrupted run. Water with sand, absorption and a jet;
+// and plain water.
+TEST(Checkpoint, InterruptedAndResumedRunMatchesUninterrupted) {
+  const std::string silt = SILT_BINARY;
+  struct Case {
+    std::string scene, spacing, end;
+  };
+  for (const Case& c : {Case{"scenes/pour_on_sand.json", "0.006", "0.5"}, Case{"scenes/dam_break.json", "0.003", "0.4"}}) {
+    SCOPED_TRACE(c.scene);
+    const std::string scene = test::sourcePath(c.scene);
+    const std::string args = " --threads 2 -q --set simulation.particleSpacing=" + c.spacing +
+                             " --set output.checkpointEvery=3 --set 'output.formats=[\"ply\"]' --end " + c.end;
+    const fs::path whole = freshDir("whole"), parts = freshDir("parts");
+    ASSERT_EQ(runCommand(silt + " run " + scene + " -o " + whole.string() + args), 0);
+    const int stopped = runCommand("timeout -s INT --preserve-status 3 " + silt + " run " + scene + " -o " +
+                                   parts.string() + args);
+    ASSERT_EQ(stopped, 130) << "the run must be interrupted (make it longer if this machine is fast)";
+    ASSERT_TRUE(fs::exists(parts / "checkpoint.silt"));
+    ASSERT_EQ(runCommand(silt + " run --resume " + parts.string() + " --threads 2 -q"), 0);
+    int frames = 0;
+    for (const auto& entry : fs::directory_iterator(whole)) {
+      if (entry.path().extension() != ".ply") continue;
+      const fs::path other = parts / entry.path().filename();
+      ASSERT_TRUE(fs::exists(other)) << other;
+      EXPECT_EQ(readBytes(entry.path()), readBytes(other)) << entry.path().filename();
+      ++frames;
+    }
+    EXPECT_GE(frames, 15);
+    // The resumed stats.jsonl has one line per frame.
+    std::ifstream stats(parts / "stats.jsonl");
+    int lines = 0;
+    for (std::string line; std::getline(stats, line);) ++lines;
+    EXPECT_EQ(lines, frames);
+  }
+}
