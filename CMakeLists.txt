@@ -49,6 +49,7 @@ add_library(silt_core STATIC
   src/silt/scene/scene.cpp
   src/silt/scene/scene_parser.cpp
   src/silt/scene/fill.cpp
+  src/silt/scene/memory_estimate.cpp
   src/silt/scene/emitters.cpp
   src/silt/sim/build_world.cpp
   src/silt/sim/step.cpp

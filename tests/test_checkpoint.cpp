@@ -6,7 +6,10 @@
 #include <fstream>
 #include <sstream>
 
+#include <nlohmann/json.hpp>
+
 #include "silt/io/checkpoint.h"
+#include "silt/scene/emitters.h"
 #include "silt/sim/step.h"
 #include "test_support.h"
 
@@ -111,4 +114,72 @@ TEST(Checkpoint, InterruptedAndResumedRunMatchesUninterrupted) {
     for (std::string line; std::getline(stats, line);) ++lines;
     EXPECT_EQ(lines, frames);
   }
+}
+
+namespace {
+// A PLY is whole when its size is its header plus vertex count x record size.
+bool plyIsWhole(const std::string& bytes) {
+  const std::size_t end = bytes.find("end_header\n");
+  if (bytes.rfind("ply\n", 0) != 0 || end == std::string::npos) return false;
+  std::istringstream header(bytes.substr(0, end));
+  std::size_t count = 0, record = 0;
+  for (std::string line; std::getline(header, line);) {
+    std::istringstream words(line);
+    std::string first, type, name;
+    words >> first;
+    if (first == "element") words >> name >> count;
+    if (first == "property") {
+      words >> type;
+      record += type == "double" ? 8 : type == "float" || type == "int" || type == "uint" ? 4
+                : type == "short" || type == "ushort"                                   ? 2
+                                                                                         : 1;
+    }
+  }
+  return bytes.size() == end + 11 + count * record;
+}
+}  // namespace
+
+// SIGKILL at several moments (fixed pseudo-random times): whatever the run
+// left is complete. Every PLY has all its records, every VTU and the PVD end
+// their XML, every stats.jsonl line is JSON, and the checkpoint reads back.
+TEST(Checkpoint, KilledRunsLeaveOnlyCompleteFiles) {
+  const std::string silt = SILT_BINARY;
+  const std::string scene = test::sourcePath("scenes/pour_on_sand.json");
+  std::uint64_t state = 12345;
+  int filesChecked = 0, kills = 0;
+  for (int run = 0; run < 5; ++run) {
+    const double at = 0.5 + 2.5 * uniform01(state);
+    const fs::path dir = freshDir("kill" + std::to_string(run));
+    char seconds[32];
+    std::snprintf(seconds, sizeof seconds, "%.2f", at);
+    const int code = runCommand("timeout -s KILL " + std::string(seconds) + " " + silt + " run " + scene + " -o " +
+                                dir.string() + " --threads 2 -q --set simulation.particleSpacing=0.006" +
+                                " --set output.checkpointEvery=2 --end 0.5");
+    if (code != 137 && code != 124) continue;  // finished before the kill
+    ++kills;
+    for (const auto& entry : fs::directory_iterator(dir)) {
+      const fs::path& p = entry.path();
+      if (p.extension() == ".tmp" || p.string().find(".tmp") != std::string::npos) continue;  // never renamed into place
+      const std::string bytes = readBytes(p);
+      SCOPED_TRACE(p.string());
+      if (p.extension() == ".ply") EXPECT_TRUE(plyIsWhole(bytes));
+      if (p.extension() == ".vtu" || p.extension() == ".pvd")
+        EXPECT_NE(bytes.find("</VTKFile>", bytes.size() > 20 ? bytes.size() - 20 : 0), std::string::npos);
+      if (p.filename() == "run.json") EXPECT_NO_THROW((void)nlohmann::json::parse(bytes));
+      if (p.filename() == "stats.jsonl") {
+        std::istringstream lines(bytes);
+        for (std::string line; std::getline(lines, line);) EXPECT_NO_THROW((void)nlohmann::json::parse(line));
+        EXPECT_TRUE(bytes.empty() || bytes.back() == '\n');
+      }
+      if (p.filename() == "checkpoint.silt") {
+        World w = test::loadWorld("scenes/pour_on_sand.json", {"simulation.particleSpacing=0.006"});
+        EXPECT_NO_THROW(readCheckpoint(p.string(), w));
+      }
+      ++filesChecked;
+    }
+  }
+  RecordProperty("kills", kills);
+  RecordProperty("filesChecked", filesChecked);
+  EXPECT_GE(kills, 3);
+  EXPECT_GT(filesChecked, 20);
 }

@@ -1,6 +1,9 @@
 #include <gtest/gtest.h>
 #include <omp.h>
 
+#include <filesystem>
+
+#include "silt/io/checkpoint.h"
 #include "silt/io/frame.h"
 #include "silt/sim/step.h"
 #include "test_support.h"
@@ -56,4 +59,28 @@ TEST(Determinism, SoakingSandIsIdenticalWithOneAndTwoThreads) {
     return encodePly(collectFrame(w, 1));
   };
   EXPECT_TRUE(run(1) == run(2));
+}
+
+// Every shipped scene, coarsened (Δx = 8 mm) and run for 0.1 s, leaves the
+// same whole state (every particle column, counters, emitters, ledger: the
+// checkpoint bytes) with 1 and with 2 threads.
+TEST(Determinism, EveryShippedSceneIsIdenticalWithOneAndTwoThreads) {
+  int count = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(test::sourcePath("scenes"))) {
+    if (entry.path().extension() != ".json") continue;
+    const std::string scene = "scenes/" + entry.path().filename().string();
+    SCOPED_TRACE(scene);
+    auto run = [&](int threads) {
+      omp_set_num_threads(threads);
+      World w = test::loadWorld(scene, {"simulation.particleSpacing=0.008", "simulation.reorderEvery=3"});
+      advanceTo(w, 0.1);
+      omp_set_num_threads(omp_get_num_procs());
+      return std::make_pair(encodeCheckpoint(w, 1), w.steps);
+    };
+    const auto one = run(1), two = run(2);
+    EXPECT_GT(one.second, 10u);
+    EXPECT_TRUE(one.first == two.first) << "the state after 0.1 s differs between 1 and 2 threads";
+    ++count;
+  }
+  EXPECT_GE(count, 10);
 }

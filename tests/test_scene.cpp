@@ -48,7 +48,7 @@ TEST(SceneErrors, CorpusIsRejectedWithClearMessages) {
     EXPECT_FALSE(fs::exists(out)) << file << ": nothing may be written";
     ++checked;
   }
-  EXPECT_EQ(checked, 14);
+  EXPECT_EQ(checked, 15);
 }
 
 TEST(SceneErrors, MissingSceneFileAndBadSetExitWithTwo) {

@@ -1,9 +1,11 @@
 #include <cmath>
+#include <cstdio>
 
 #include "silt/boundary/sampling.h"
 #include "silt/fluid/tait.h"
 #include "silt/porous/darcy.h"
 #include "silt/scene/fill.h"
+#include "silt/scene/memory_estimate.h"
 #include "silt/scene/scene_parser.h"
 #include "silt/sim/world.h"
 
@@ -83,6 +85,20 @@ World buildWorld(const Scene& sceneIn) {
   Scene& scene = world.scene;
   const SimulationSpec& sim = scene.simulation;
   const double dx = sim.particleSpacing;
+
+  // Refuse before allocating what the machine cannot hold.
+  const MemoryEstimate need = estimateMemory(scene);
+  const double have = physicalMemoryBytes();
+  if (have > 0 && need.bytes > have) {
+    char message[512];
+    std::snprintf(message, sizeof message,
+                  "%s: simulation.particleSpacing = %g m needs about %.1f GiB (%.3g particles, %.3g wall samples), "
+                  "more than this machine's %.1f GiB; use a larger simulation.particleSpacing (memory grows as "
+                  "1/dx^3) or a smaller domain, bodies or emitters",
+                  scene.file.c_str(), dx, need.bytes / (1 << 30), need.particles, need.boundarySamples,
+                  have / (1 << 30));
+    throw SceneError(message);
+  }
 
   SimulationParams& p = world.params;
   p.spacing = Real(dx);
