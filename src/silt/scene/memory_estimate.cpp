@@ -7,7 +7,6 @@
 
 namespace silt {
 namespace {
-constexpr double kPi = 3.14159265358979323846;
 
 // Extent of a box clipped to the domain (what can hold particles).
 Vec3d clippedExtent(const Scene& scene, const Vec3d& lo, const Vec3d& hi) {
