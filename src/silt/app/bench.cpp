@@ -42,6 +42,12 @@ Scene benchScene(int particles) {
   return s;
 }
 
+nlohmann::ordered_json stageSeconds(const StageTimes& t) {
+  return {{"neighbours", t.neighbours}, {"porous", t.porous},           {"density", t.density},
+          {"forces", t.forces},         {"granular", t.granular},       {"integration", t.integration},
+          {"emission", t.emission}};
+}
+
 }  // namespace
 
 int runSceneBench(const BenchOptions& options) {
@@ -74,14 +80,7 @@ int runSceneBench(const BenchOptions& options) {
                        {"seconds", wall},
                        {"secondsPerFrame", perFrame},
                        {"particleStepsPerSecond", rate},
-                       {"stageSeconds",
-                        {{"neighbours", t.neighbours},
-                         {"porous", t.porous},
-                         {"density", t.density},
-                         {"forces", t.forces},
-                         {"granular", t.granular},
-                         {"integration", t.integration},
-                         {"emission", t.emission}}}});
+                       {"stageSeconds", stageSeconds(t)}});
   }
   if (!options.jsonFile.empty()) std::ofstream(options.jsonFile) << results.dump(2) << "\n";
   return 0;
@@ -117,12 +116,7 @@ int runBench(const BenchOptions& options) {
                        {"steps", options.steps},
                        {"seconds", wall},
                        {"particleStepsPerSecond", rate},
-                       {"stageSeconds",
-                        {{"neighbours", t.neighbours},
-                         {"density", t.density},
-                         {"forces", t.forces},
-                         {"integration", t.integration},
-                         {"emission", t.emission}}}});
+                       {"stageSeconds", stageSeconds(t)}});
   }
   if (!options.jsonFile.empty()) std::ofstream(options.jsonFile) << results.dump(2) << "\n";
   return 0;

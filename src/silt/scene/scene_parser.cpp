@@ -421,31 +421,29 @@ void applyOverride(OrderedJson& document, const std::string& assignment, const s
   *node = value;
 }
 
-Scene loadScene(const std::string& file, const std::vector<std::string>& overrides) {
+namespace {
+OrderedJson readJsonFile(const std::string& file, const char* cannotOpen) {
   std::ifstream in(file);
-  if (!in) throw SceneError(file + ": cannot open the scene file (does it exist and is it readable?)");
-  OrderedJson document;
+  if (!in) throw SceneError(file + ": " + cannotOpen);
   try {
-    document = OrderedJson::parse(in);
+    return OrderedJson::parse(in);
   } catch (const nlohmann::json::parse_error& e) {
     throw SceneError(file + ": malformed JSON: " + e.what());
   }
+}
+}  // namespace
+
+Scene loadScene(const std::string& file, const std::vector<std::string>& overrides) {
+  OrderedJson document = readJsonFile(file, "cannot open the scene file (does it exist and is it readable?)");
   for (const auto& o : overrides) applyOverride(document, o, file);
   return parseScene(document, file);
 }
 
 Scene loadRunScene(const std::string& runJson, const std::vector<std::string>& overrides) {
-  std::ifstream in(runJson);
-  if (!in) throw SceneError(runJson + ": cannot open (is this the output folder of a silt run?)");
-  OrderedJson document;
-  try {
-    document = OrderedJson::parse(in);
-  } catch (const nlohmann::json::parse_error& e) {
-    throw SceneError(runJson + ": malformed JSON: " + e.what());
-  }
+  const OrderedJson document = readJsonFile(runJson, "cannot open (is this the output folder of a silt run?)");
   if (!document.is_object() || !document.contains("scene"))
     throw SceneError(runJson + ": no \"scene\" key (not a silt run.json)");
-  OrderedJson scene = document["scene"];
+  OrderedJson scene = document.at("scene");
   for (const auto& o : overrides) applyOverride(scene, o, runJson);
   return parseScene(scene, runJson);
 }

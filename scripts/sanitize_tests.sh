@@ -1,0 +1,14 @@
+#!/bin/sh
+# Builds the test suite with AddressSanitizer and UndefinedBehaviorSanitizer
+# in build-sanitize/ and runs its quick tests (the long validation runs are
+# left to the Release suite: under the sanitizers they take ten times as
+# long). Any sanitizer report fails the test that triggered it.
+set -eu
+cd "$(dirname "$0")/.."
+cmake -S . -B build-sanitize -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSILT_SANITIZE=ON -DSILT_NATIVE=OFF \
+  -DSILT_BUILD_BENCHMARKS=OFF > /dev/null
+cmake --build build-sanitize -j2
+export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1
+export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
+ctest --test-dir build-sanitize --output-on-failure \
+  -E 'Validation\.|Determinism\.|Checkpoint\.InterruptedAndResumed|Checkpoint\.Killed|ShippedScenes|Boundaries\.Mesh'
