@@ -16,8 +16,9 @@ struct MemoryEstimate {
 
 // Bytes per particle: the store's columns (~125 B), neighbour lists and the
 // per-pair porous fluxes (~40 neighbours x 8 B), grid copies and stage
-// scratch (~200 B), rounded up.
-inline constexpr double kBytesPerParticle = 800;
+// scratch (~200 B), rounded up; fig. 4 at 98k particles measured 1150 B per
+// particle of resident memory, walls and program included.
+inline constexpr double kBytesPerParticle = 1000;
 inline constexpr double kBytesPerBoundarySample = 120;
 
 MemoryEstimate estimateMemory(const Scene& scene);
