@@ -4,6 +4,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 
 #include "silt/boundary/mesh.h"
 #include "silt/boundary/sampling.h"
@@ -136,4 +137,35 @@ TEST(Boundary, RestingFluidSeesBulkDensityAtWallsAndCorners) {
   // The cubic-spline lattice sum is 0.99997 rho_0 (physics.md sec. 1.1 kernel, h_s = 2 dx).
   EXPECT_NEAR(lo, 1000 * 0.99997, 0.5);
   EXPECT_NEAR(hi, 1000 * 0.99997, 0.5);
+}
+
+// The fuzzing corpus (tests/fuzz_corpus/, with the inputs of every crash the
+// fuzzers found): each mesh parses or is refused with a MeshError, each scene
+// parses or is refused with a SceneError. Under scripts/sanitize_tests.sh this
+// also checks them for memory errors and undefined behaviour.
+TEST(FuzzCorpus, EveryInputParsesOrIsRefusedCleanly) {
+  int inputs = 0;
+  for (const char* format : {"obj", "ply"})
+    for (const auto& entry : std::filesystem::directory_iterator(test::sourcePath("tests/fuzz_corpus/") + format)) {
+      std::ifstream in(entry.path(), std::ios::binary);
+      std::stringstream bytes;
+      bytes << in.rdbuf();
+      try {
+        (void)parseMesh(bytes.str(), format, entry.path().string());
+      } catch (const MeshError&) {
+      }
+      ++inputs;
+    }
+  for (const auto& entry : std::filesystem::directory_iterator(test::sourcePath("tests/fuzz_corpus/scene"))) {
+    std::ifstream in(entry.path(), std::ios::binary);
+    std::stringstream bytes;
+    bytes << in.rdbuf();
+    try {
+      (void)parseScene(OrderedJson::parse(bytes.str()), entry.path().string());
+    } catch (const nlohmann::json::exception&) {
+    } catch (const SceneError&) {
+    }
+    ++inputs;
+  }
+  EXPECT_GE(inputs, 30);
 }

@@ -3,6 +3,7 @@
 #include <tiny_obj_loader.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -11,11 +12,12 @@
 namespace silt {
 namespace {
 
-TriangleMesh readObj(const std::string& path) {
+TriangleMesh parseObj(const std::string& bytes, const std::string& path) {
   tinyobj::ObjReaderConfig config;
   config.triangulate = true;
+  config.mtl_search_path = "";
   tinyobj::ObjReader reader;
-  if (!reader.ParseFromFile(path, config))
+  if (!reader.ParseFromString(bytes, "", config))
     throw MeshError(path + ": cannot read OBJ mesh: " + reader.Error());
   TriangleMesh mesh;
   const auto& v = reader.GetAttrib().vertices;
@@ -61,9 +63,8 @@ struct PlyElement {
   std::vector<PlyProperty> properties;
 };
 
-TriangleMesh readPly(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw MeshError(path + ": cannot open PLY mesh");
+TriangleMesh parsePly(const std::string& bytes, const std::string& path) {
+  std::istringstream in(bytes, std::ios::binary);
   std::string line;
   std::getline(in, line);
   if (line.rfind("ply", 0) != 0) throw MeshError(path + ": not a PLY file (first line is not 'ply')");
@@ -105,6 +106,7 @@ TriangleMesh readPly(const std::string& path) {
     return v;
   };
   for (const auto& e : elements) {
+    if (e.properties.empty()) continue;  // nothing to read (and no vertices from nothing)
     for (std::size_t k = 0; k < e.count; ++k) {
       Vec3d vertex(0, 0, 0);
       for (const auto& p : e.properties) {
@@ -117,9 +119,13 @@ TriangleMesh readPly(const std::string& path) {
           }
         } else {
           const double n = scalar(p.countType);
-          if (n < 0 || n > 1000) throw MeshError(path + ": PLY list of bad length");
+          if (!(n >= 0 && n <= 1000)) throw MeshError(path + ": PLY list of bad length");  // NaN too
           std::vector<int> ids(static_cast<std::size_t>(n));
-          for (auto& id : ids) id = int(scalar(p.type));
+          for (auto& id : ids) {
+            const double value = scalar(p.type);
+            // Out-of-range indices are rejected by the caller; keep the conversion defined.
+            id = std::isfinite(value) && std::abs(value) < 2e9 ? int(value) : -1;
+          }
           if (e.name == "face" && (p.name == "vertex_indices" || p.name == "vertex_index"))
             for (std::size_t t = 1; t + 1 < ids.size(); ++t) mesh.triangles.push_back({ids[0], ids[t], ids[t + 1]});
         }
@@ -146,7 +152,15 @@ Vec3d TriangleMesh::upperCorner() const {
 TriangleMesh readMesh(const std::string& path) {
   std::string ext = std::filesystem::path(path).extension().string();
   std::transform(ext.begin(), ext.end(), ext.begin(), ::tolower);
-  TriangleMesh mesh = ext == ".obj" ? readObj(path) : readPly(path);
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw MeshError(path + ": cannot open the mesh file");
+  std::stringstream bytes;
+  bytes << in.rdbuf();
+  return parseMesh(bytes.str(), ext == ".obj" ? "obj" : "ply", path);
+}
+
+TriangleMesh parseMesh(const std::string& bytes, const std::string& format, const std::string& path) {
+  TriangleMesh mesh = format == "obj" ? parseObj(bytes, path) : parsePly(bytes, path);
   if (mesh.triangles.empty()) throw MeshError(path + ": the mesh has no triangles");
   for (const auto& t : mesh.triangles)
     for (int i : t)

@@ -26,6 +26,10 @@ class MeshError : public std::runtime_error {
 // Reads a mesh by its extension (.obj or .ply). Polygons are fan-triangulated.
 TriangleMesh readMesh(const std::string& path);
 
+// Parses mesh bytes ("obj" or "ply"); path is for messages. Throws MeshError
+// on anything malformed: no triangles, an index out of range, a non-finite vertex.
+TriangleMesh parseMesh(const std::string& bytes, const std::string& format, const std::string& path);
+
 // Applies a scene transform to every vertex.
 void transformMesh(TriangleMesh& mesh, const Transform& transform);
 
