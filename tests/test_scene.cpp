@@ -110,3 +110,17 @@ TEST(ShippedScenes, EveryOneBuildsAndSteps) {
   }
   EXPECT_GE(count, 10);
 }
+
+// A sound speed far too low lets the water compress by half: the run stops in
+// the density stage with exit code 3, naming the particle and the limit, and
+// the frames written before it stay.
+TEST(SimulationErrors, DensityErrorAboveTheLimitExitsWithThree) {
+  const fs::path dir = fs::temp_directory_path() / "silt_density_error";
+  fs::remove_all(dir);
+  const CommandResult r = runSilt("run " + test::sourcePath("scenes/dam_break.json") + " -o " + dir.string() +
+                                  " -q --set simulation.speedOfSound=0.3 --end 0.3");
+  EXPECT_EQ(r.exitCode, 3) << r.output;
+  EXPECT_NE(r.output.find("the density stage"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("simulation.maxDensityError"), std::string::npos) << r.output;
+  EXPECT_TRUE(fs::exists(dir / "particles_000000.ply"));
+}

@@ -37,7 +37,7 @@ OrderedJson sceneToJson(const Scene& scene) {
   const SimulationSpec& s = scene.simulation;
   j["simulation"] = {{"particleSpacing", s.particleSpacing}, {"endTime", s.endTime},
                      {"gravity", vec(s.gravity)},          {"maxTimeStep", s.maxTimeStep},
-                     {"minTimeStep", s.minTimeStep},       {"cfl", s.cfl},
+                     {"minTimeStep", s.minTimeStep}, {"maxDensityError", s.maxDensityError},       {"cfl", s.cfl},
                      {"speedOfSound", s.speedOfSound},     {"expectedMaxSpeed", s.expectedMaxSpeed},
                      {"xsph", s.xsph}, {"artificialViscosity", s.artificialViscosity},                     {"seed", s.seed},
                      {"reorderEvery", s.reorderEvery},     {"minFluidMass", s.minFluidMass}};

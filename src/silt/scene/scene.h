@@ -87,6 +87,7 @@ struct SimulationSpec {
   Vec3d gravity{0, -9.81, 0};
   double maxTimeStep = 1e-3;
   double minTimeStep = 1e-8;
+  double maxDensityError = 0.5;  // a particle denser than (1 + this) rho_0 stops the run (exit 3)
   double cfl = 0.4;
   double speedOfSound = 0;   // 0: derived from expectedMaxSpeed
   double expectedMaxSpeed = 0;  // 0: estimated from the scene (sqrt(2 g H), emitter speeds)

@@ -228,6 +228,8 @@ Scene parseScene(const OrderedJson& document, const std::string& file) {
     sim.gravity = s.vec3("gravity", sim.gravity);
     sim.maxTimeStep = s.number("maxTimeStep", sim.maxTimeStep, 1e-9, 1, "in [1e-9, 1] (s)");
     sim.minTimeStep = s.number("minTimeStep", sim.minTimeStep, 1e-15, 1e-2, "in [1e-15, 1e-2] (s)");
+    sim.maxDensityError =
+        s.number("maxDensityError", sim.maxDensityError, 1e-3, 100, "in [1e-3, 100] (relative to the rest density)");
     sim.cfl = s.number("cfl", sim.cfl, 1e-3, 1, "in (0, 1]");
     sim.speedOfSound = s.number("speedOfSound", sim.speedOfSound, 0, 1e5, ">= 0 (m/s; 0 = 10 x expectedMaxSpeed)");
     sim.expectedMaxSpeed = s.number("expectedMaxSpeed", sim.expectedMaxSpeed, 0, 1e4, ">= 0 (m/s; 0 = estimated)");

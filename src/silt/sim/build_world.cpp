@@ -108,6 +108,7 @@ World buildWorld(const Scene& sceneIn) {
   p.cfl = Real(sim.cfl);
   p.maxTimeStep = Real(sim.maxTimeStep);
   p.minTimeStep = Real(sim.minTimeStep);
+  p.maxDensityError = Real(sim.maxDensityError);
   p.xsph = Real(sim.xsph);
   p.artificialViscosity = Real(sim.artificialViscosity);
   p.reorderEvery = sim.reorderEvery;

@@ -3,6 +3,7 @@
 #include <omp.h>
 
 #include <cmath>
+#include <limits>
 #include <cstdio>
 #include <sstream>
 
@@ -43,7 +44,9 @@ Extremes measureExtremes(const ParticleStore& particles) {
 [[noreturn]] void reportNonFinite(const World& world) {
   const ParticleStore& ps = world.particles;
   for (std::size_t i = 0; i < ps.size(); ++i) {
-    if (ps.position[i].allFinite() && ps.velocity[i].allFinite() && ps.acceleration[i].allFinite()) continue;
+    if (ps.position[i].allFinite() && ps.velocity[i].allFinite() && ps.acceleration[i].allFinite() &&
+        std::isfinite(ps.density[i]))
+      continue;
     std::ostringstream s;
     s << "the simulation blew up at t = " << world.time << " s (step " << world.steps << "): particle id "
       << ps.id[i] << " has position (" << ps.position[i].transpose() << "), velocity (" << ps.velocity[i].transpose()
@@ -57,6 +60,42 @@ Extremes measureExtremes(const ParticleStore& particles) {
 // Sand on the predicted velocities v* (physics.md sec. 4.4 and 7.1): wall
 // friction and stickiness, the rigid test and frictional stress, then rigid
 // clusters (which thus move with the summed wall forces).
+// After the density stage: a particle compressed past simulation.maxDensityError
+// means the pressure can no longer hold the flow (too small c, too large dt).
+void checkDensity(const World& world) {
+  const ParticleStore& ps = world.particles;
+  const std::size_t n = ps.size();
+  Real worst = 0;
+  std::size_t worstIndex = 0;
+#pragma omp parallel
+  {
+    Real localWorst = 0;
+    std::size_t localIndex = 0;
+#pragma omp for schedule(static) nowait
+    for (std::size_t i = 0; i < n; ++i) {
+      const Real error = ps.density[i] / particleRestDensity(world.materials[ps.material[i]], ps.mass[i]) - 1;
+      if (!(error <= localWorst)) {  // NaN counts as the worst
+        localWorst = std::isfinite(error) ? error : std::numeric_limits<Real>::infinity();
+        localIndex = i;
+      }
+    }
+#pragma omp critical
+    if (localWorst > worst || (localWorst == worst && localIndex < worstIndex)) {
+      worst = localWorst;
+      worstIndex = localIndex;
+    }
+  }
+  if (worst <= world.params.maxDensityError) return;
+  std::ostringstream s;
+  s << "the density stage at t = " << world.time << " s (step " << world.steps << "): particle id "
+    << ps.id[worstIndex] << " (material " << world.scene.materials[ps.material[worstIndex]].name << ") at ("
+    << ps.position[worstIndex].transpose() << ") is " << 100 * worst << " % over its rest density (density "
+    << ps.density[worstIndex] << ", pressure " << ps.pressure[worstIndex] << ", velocity ("
+    << ps.velocity[worstIndex].transpose() << ")), more than simulation.maxDensityError = "
+    << world.params.maxDensityError << ". Try a larger simulation.speedOfSound or a smaller maxTimeStep or cfl.";
+  throw SimulationError(s.str());
+}
+
 void granularStages(World& world, Real dt) {
   ParticleStore& ps = world.particles;
   applyWallFriction(ps, world.boundary, world.boundaryNeighbours, world.kernel, world.materials, dt);
@@ -141,6 +180,7 @@ void step(World& world, Real dt) {
   computePressure(ps, world.materials);
   extrapolateBoundaryPressure(world.boundary, ps.position, ps.density, ps.pressure, world.boundaryToFluid,
                               world.kernel, p.gravity);
+  checkDensity(world);
   lap(times.density);
 
   computeFluidAccelerations(ps, world.fluidNeighbours, world.boundary, world.boundaryNeighbours, world.kernel,

@@ -26,6 +26,7 @@ struct SimulationParams {
   Real speedOfSound;
   Vec3 gravity;
   Real cfl, maxTimeStep, minTimeStep, xsph, artificialViscosity;
+  Real maxDensityError;  // rho / rho_0 - 1 above this stops the run
   int reorderEvery;
   Vec3 domainMin, domainMax;
   Real waterDensity, waterViscosity;  // the pore fluid: rho_w, mu_w (dynamic)
