@@ -73,7 +73,8 @@ int runCommand(const RunOptions& o) {
     std::fprintf(stderr, "silt: error: %s\n", e.what());
     return kExitBadInput;
   } catch (const MeshError& e) {
-    std::fprintf(stderr, "silt: error: %s (mesh of scene %s)\n", e.what(), o.sceneFile.c_str());
+    std::fprintf(stderr, "silt: error: %s (mesh of scene %s)\n", e.what(),
+                 resuming ? (dir + "/run.json").c_str() : o.sceneFile.c_str());
     return kExitBadInput;
   } catch (const CheckpointError& e) {
     std::fprintf(stderr, "silt: error: %s\n", e.what());

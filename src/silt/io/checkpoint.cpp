@@ -130,6 +130,9 @@ int readCheckpoint(const std::string& path, World& world) {
   std::string headerText(headerSize, '\0');
   r.read(headerText.data(), headerSize);
   nlohmann::json header;
+  std::uint64_t count = 0;
+  ParticleId nextId = 0;
+  int frame = 0;
   try {
     header = nlohmann::json::parse(headerText);
     if (header.at("siltVersion").get<std::string>() != kVersion)
@@ -138,6 +141,9 @@ int readCheckpoint(const std::string& path, World& world) {
     if (header.at("emitters").size() != world.emitters.size() ||
         header.at("ledger").at("emittedCount").size() != world.ledger.emittedCount.size())
       throw CheckpointError(path + ": checkpoint does not fit the scene (emitters or materials differ)");
+    count = header.at("particles").get<std::uint64_t>();
+    nextId = header.at("nextId").get<ParticleId>();
+    frame = header.at("frame").get<int>();
     world.time = header.at("time").get<double>();
     world.steps = header.at("steps").get<std::uint64_t>();
     world.particleSteps = header.at("particleSteps").get<std::uint64_t>();
@@ -155,18 +161,18 @@ int readCheckpoint(const std::string& path, World& world) {
   } catch (const nlohmann::json::exception& e) {
     throw CheckpointError(path + ": checkpoint header is malformed (" + e.what() + ")");
   }
-  const auto count = header["particles"].get<std::uint64_t>();
+  if (count > bytes.size()) throw CheckpointError(path + ": checkpoint particle count exceeds its size");
   world.particles.forEachColumn([&](auto& column) {
     const auto bytesOfColumn = r.get<std::uint64_t>();
     if (bytesOfColumn != count * sizeof(column[0])) throw CheckpointError(path + ": checkpoint column size mismatch");
     column.resize(count);
     r.read(column.data(), bytesOfColumn);
   });
-  world.particles.nextId = header["nextId"].get<ParticleId>();
+  world.particles.nextId = nextId;
   if (r.at + sizeof stored != bytes.size()) throw CheckpointError(path + ": checkpoint has trailing bytes");
   for (const MaterialIndex m : world.particles.material)
     if (m >= world.materials.size()) throw CheckpointError(path + ": checkpoint names a material the scene lacks");
-  return header["frame"].get<int>();
+  return frame;
 }
 
 }  // namespace silt
