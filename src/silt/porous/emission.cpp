@@ -97,8 +97,10 @@ EmissionResult emitWater(ParticleStore& particles, const NeighbourLists& neighbo
   // Pass 4 (serial, in particle order, so the result does not depend on the
   // thread count): where a particle is born, or which light water particle
   // is topped up; how much each candidate takes (exact in float).
-  std::vector<Real> massBefore;  // of a merge target, per merge, for the momentum pass
-  std::vector<std::size_t> order;
+  std::vector<Real>& massBefore = scratch.massBefore;  // of a merge target, per merge, for the momentum pass
+  std::vector<std::size_t>& order = scratch.order;      // the fired candidates, in particle order
+  massBefore.clear();
+  order.clear();
   for (std::size_t i = 0; i < n; ++i) {
     if (!scratch.candidate[i] || scratch.available[i] <= 0) continue;
     const Vec3 birth = x[i] + dx * scratch.outward[i];

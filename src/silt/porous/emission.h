@@ -34,6 +34,8 @@ struct EmissionScratch {
   std::vector<double> taken;
   std::vector<Vec3d> momentum;
   std::vector<Spawn> spawns;
+  std::vector<Real> massBefore;     // kept across steps so that the serial pass does not allocate
+  std::vector<std::size_t> order;
 };
 
 struct EmissionParams {
