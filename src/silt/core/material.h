@@ -31,4 +31,10 @@ inline Real particleRestDensity(const MaterialParams& m, Real mass) {
   return m.isSand ? m.restDensity * (mass / m.particleMass) : m.restDensity;
 }
 
+// rho / rho_0 - 1 for one particle: the density error the stats report and
+// simulation.maxDensityError bounds.
+inline Real compression(Real density, const MaterialParams& m, Real mass) {
+  return density / particleRestDensity(m, mass) - 1;
+}
+
 }  // namespace silt

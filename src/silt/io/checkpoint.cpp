@@ -45,27 +45,12 @@ struct Reader {
   }
 };
 
-nlohmann::json ledgerToJson(const MassLedger& l) {
-  return {{"emittedCount", l.emittedCount}, {"removedCount", l.removedCount}, {"emittedMass", l.emittedMass},
-          {"removedMass", l.removedMass},   {"initialMass", l.initialMass},   {"initialStoredWater", l.initialStoredWater},
-          {"absorbedCount", l.absorbedCount}, {"sandEmittedCount", l.sandEmittedCount},
-          {"sandMergedCount", l.sandMergedCount}, {"sandEmittedMass", l.sandEmittedMass}};
-}
-
-void ledgerFromJson(const nlohmann::json& j, MassLedger& l) {
-  j.at("emittedCount").get_to(l.emittedCount);
-  j.at("removedCount").get_to(l.removedCount);
-  j.at("emittedMass").get_to(l.emittedMass);
-  j.at("removedMass").get_to(l.removedMass);
-  j.at("initialMass").get_to(l.initialMass);
-  j.at("initialStoredWater").get_to(l.initialStoredWater);
-  j.at("absorbedCount").get_to(l.absorbedCount);
-  j.at("sandEmittedCount").get_to(l.sandEmittedCount);
-  j.at("sandMergedCount").get_to(l.sandMergedCount);
-  j.at("sandEmittedMass").get_to(l.sandEmittedMass);
-}
-
 }  // namespace
+
+// Every ledger field, one list for writing and reading.
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(MassLedger, emittedCount, removedCount, emittedMass, removedMass, initialMass,
+                                   initialStoredWater, absorbedCount, sandEmittedCount, sandMergedCount,
+                                   sandEmittedMass)
 
 std::string encodeCheckpoint(const World& world, int frame) {
   nlohmann::json header;
@@ -77,7 +62,7 @@ std::string encodeCheckpoint(const World& world, int frame) {
   header["lastTimeStep"] = world.lastTimeStep;
   header["particles"] = world.particles.size();
   header["nextId"] = world.particles.nextId;
-  header["ledger"] = ledgerToJson(world.ledger);
+  header["ledger"] = world.ledger;
   nlohmann::json emitters = nlohmann::json::array();
   for (const auto& e : world.emitters)
     emitters.push_back({{"travelled", e.travelled}, {"started", e.started}, {"pendingDrops", e.pendingDrops},
@@ -148,7 +133,7 @@ int readCheckpoint(const std::string& path, World& world) {
     world.steps = header.at("steps").get<std::uint64_t>();
     world.particleSteps = header.at("particleSteps").get<std::uint64_t>();
     world.lastTimeStep = header.at("lastTimeStep").get<double>();
-    ledgerFromJson(header.at("ledger"), world.ledger);
+    header.at("ledger").get_to(world.ledger);
     for (std::size_t k = 0; k < world.emitters.size(); ++k) {
       const auto& e = header.at("emitters")[k];
       EmitterState& s = world.emitters[k];

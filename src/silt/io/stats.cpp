@@ -14,7 +14,7 @@ nlohmann::ordered_json frameStats(const World& world, int frame, double wallSeco
     ++count[m];
     mass[m] += ps.mass[i];
     kinetic += 0.5 * double(ps.mass[i]) * double(ps.velocity[i].squaredNorm());
-    const double error = std::max(0.0, double(ps.density[i]) / particleRestDensity(world.materials[m], ps.mass[i]) - 1);
+    const double error = std::max(0.0, double(compression(ps.density[i], world.materials[m], ps.mass[i])));
     errorSum += error;
     errorMax = std::max(errorMax, error);
   }

@@ -65,27 +65,16 @@ Extremes measureExtremes(const ParticleStore& particles) {
 void checkDensity(const World& world) {
   const ParticleStore& ps = world.particles;
   const std::size_t n = ps.size();
+  auto error = [&](std::size_t i) {
+    const Real e = compression(ps.density[i], world.materials[ps.material[i]], ps.mass[i]);
+    return std::isnan(e) ? std::numeric_limits<Real>::infinity() : e;  // NaN counts as the worst
+  };
   Real worst = 0;
-  std::size_t worstIndex = 0;
-#pragma omp parallel
-  {
-    Real localWorst = 0;
-    std::size_t localIndex = 0;
-#pragma omp for schedule(static) nowait
-    for (std::size_t i = 0; i < n; ++i) {
-      const Real error = ps.density[i] / particleRestDensity(world.materials[ps.material[i]], ps.mass[i]) - 1;
-      if (!(error <= localWorst)) {  // NaN counts as the worst
-        localWorst = std::isfinite(error) ? error : std::numeric_limits<Real>::infinity();
-        localIndex = i;
-      }
-    }
-#pragma omp critical
-    if (localWorst > worst || (localWorst == worst && localIndex < worstIndex)) {
-      worst = localWorst;
-      worstIndex = localIndex;
-    }
-  }
+#pragma omp parallel for schedule(static) reduction(max : worst)
+  for (std::size_t i = 0; i < n; ++i) worst = std::max(worst, error(i));
   if (worst <= world.params.maxDensityError) return;
+  std::size_t worstIndex = 0;  // the first particle at the worst, whatever the thread count
+  while (error(worstIndex) < worst) ++worstIndex;
   std::ostringstream s;
   s << "the density stage at t = " << world.time << " s (step " << world.steps << "): particle id "
     << ps.id[worstIndex] << " (material " << world.scene.materials[ps.material[worstIndex]].name << ") at ("
