@@ -129,7 +129,8 @@ std::string resolveMeshPath(const std::string& sceneFile, const std::string& mes
     tried.push_back(fs::current_path() / given);
   }
   for (const auto& p : tried)
-    if (fs::is_regular_file(p)) return fs::absolute(p).lexically_normal().string();
+    // The error_code form: a name the file system rejects (too long, ...) is just "not found".
+    if (std::error_code error; fs::is_regular_file(p, error)) return fs::absolute(p).lexically_normal().string();
   std::string list;
   for (const auto& p : tried) list += (list.empty() ? "" : " or ") + p.lexically_normal().string();
   fail(sceneFile, path, "\"" + meshFile + "\", which does not exist",
