@@ -51,6 +51,7 @@ add_library(silt_core STATIC
   src/silt/boundary/sampling.cpp
   src/silt/boundary/wall_friction.cpp
   src/silt/boundary/stickiness.cpp
+  src/silt/boundary/wall_guard.cpp
   src/silt/granular/friction.cpp
   src/silt/granular/rigid_clusters.cpp
   src/silt/porous/darcy.cpp
@@ -70,6 +71,7 @@ add_library(silt_core STATIC
   src/silt/io/stats.cpp
   src/silt/io/checkpoint.cpp
   src/silt/io/output_directory.cpp
+  src/silt/io/frame_reader.cpp
 )
 target_include_directories(silt_core PUBLIC src ${CMAKE_BINARY_DIR}/generated)
 target_link_libraries(silt_core PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX nlohmann_json::nlohmann_json tinyobjloader::tinyobjloader)
@@ -81,8 +83,26 @@ if(SILT_NATIVE)
   target_compile_options(silt_core PUBLIC -march=native)
 endif()
 
-add_executable(silt src/silt/app/main.cpp src/silt/app/progress.cpp src/silt/app/bench.cpp)
-target_link_libraries(silt PRIVATE silt_core CLI11::CLI11)
+# Surfaces and renders (issue 4): OpenVDB level sets and meshes, libpng, the
+# preview renderer, POV-Ray scenes. Kept apart so the fuzzers need none of it.
+# Debian's OpenVDB ships its Find module under the multiarch cmake folder.
+list(APPEND CMAKE_MODULE_PATH /usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}/cmake/OpenVDB /usr/lib/cmake/OpenVDB)
+find_package(OpenVDB REQUIRED)
+find_package(PNG REQUIRED)
+add_library(silt_visual STATIC
+  src/silt/surface/grains.cpp
+  src/silt/surface/surfaces.cpp
+  src/silt/render/camera.cpp
+  src/silt/render/image.cpp
+  src/silt/render/preview.cpp
+  src/silt/render/povray.cpp
+  src/silt/render/render_run.cpp
+  src/silt/app/progress.cpp
+)
+target_link_libraries(silt_visual PUBLIC silt_core OpenVDB::openvdb PNG::PNG)
+
+add_executable(silt src/silt/app/main.cpp src/silt/app/bench.cpp)
+target_link_libraries(silt PRIVATE silt_visual CLI11::CLI11)
 
 if(SILT_BUILD_TESTS)
   enable_testing()

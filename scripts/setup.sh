@@ -3,7 +3,8 @@
 # Usage: scripts/setup.sh   (as root, or with sudo available)
 set -euo pipefail
 packages=(cmake g++ make git pkg-config libeigen3-dev nlohmann-json3-dev libcli11-dev
-          libgtest-dev libgmock-dev libbenchmark-dev libtinyobjloader-dev clang libclang-rt-14-dev)
+          libgtest-dev libgmock-dev libbenchmark-dev libtinyobjloader-dev clang libclang-rt-14-dev
+          libopenvdb-dev libboost-iostreams-dev libtbb-dev libpng-dev povray ffmpeg)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -16,7 +16,7 @@ add_executable(silt_tests
   test_porous.cpp
   test_checkpoint.cpp
 )
-target_link_libraries(silt_tests PRIVATE silt_core GTest::gtest)
+target_link_libraries(silt_tests PRIVATE silt_visual GTest::gtest)
 target_compile_definitions(silt_tests PRIVATE
   SILT_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
   SILT_BINARY="$<TARGET_FILE:silt>")

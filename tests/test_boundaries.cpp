@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "silt/boundary/stickiness.h"
+#include "silt/boundary/wall_guard.h"
 #include "silt/porous/darcy.h"
 #include "silt/sim/step.h"
 #include "test_support.h"
@@ -52,4 +53,57 @@ TEST(Stickiness, DampSandIsPulledTowardsTheWallDryAndMudAreNot) {
   EXPECT_NEAR(pull(0.2).norm(), 0.5 * dt * peak, 0.1 * dt * peak) << "c(S)/c_wet = 1/2 halfway to S'";
   EXPECT_EQ(pull(0.0).norm(), 0) << "dry sand does not stick";
   EXPECT_EQ(pull(1.0).norm(), 0) << "mud does not stick";
+}
+
+// Issue 5: a particle passing through a wall is caught, and only that. The
+// box container [-0.1, 0.1]^3 with its top open has two sample layers outside
+// each closed face, so its far side is 2 dx = 0.02 m past the face.
+TEST(WallGuards, BoxContainerCatchesOnlyAStepThroughAClosedFace) {
+  const Scene scene = loadScene(test::sourcePath("tests/data/escape.json"));
+  const WallGuards guards = buildWallGuards(scene, {}, 0.01, 0.024);
+  auto escapes = [&](Vec3 from, Vec3 to) {
+    return findWallEscape(guards, {to}, {to - from}, Real(1)).has_value();  // dt = 1: velocity = step
+  };
+  EXPECT_TRUE(escapes({0.095f, 0, 0}, {0.125f, 0, 0})) << "out through +x";
+  EXPECT_TRUE(escapes({0, -0.095f, 0}, {0, -0.13f, 0.05f})) << "out through the floor";
+  EXPECT_TRUE(escapes({0.095f, -0.095f, 0}, {0.125f, -0.125f, 0})) << "out through a corner";
+  EXPECT_FALSE(escapes({0.095f, 0, 0}, {0.115f, 0, 0})) << "into the wall's layers, not through";
+  EXPECT_FALSE(escapes({0.125f, 0, 0}, {0.095f, 0, 0})) << "back in";
+  EXPECT_FALSE(escapes({0.2f, 0, 0}, {0.13f, 0, 0})) << "towards the wall from outside";
+  EXPECT_FALSE(escapes({0, 0.095f, 0}, {0, 0.2f, 0})) << "out through the open top";
+  EXPECT_FALSE(escapes({0.095f, 0.105f, 0}, {0.125f, 0.105f, 0})) << "over the rim";
+  EXPECT_FALSE(escapes({0, 0, 0}, {0.05f, 0.05f, 0.05f})) << "inside";
+
+  // The lowest index is reported, with the face.
+  std::vector<Vec3> to = {{0, 0, 0}, {0, -0.125f, 0}, {0, 0, 0}, {0.125f, 0, 0}};
+  std::vector<Vec3> step = {{0, 0, 0}, {0, -0.03f, 0}, {0, 0, 0}, {0.03f, 0, 0}};
+  const auto e = findWallEscape(guards, to, step, Real(1));
+  ASSERT_TRUE(e.has_value());
+  EXPECT_EQ(e->particle, 1u);
+  EXPECT_EQ(e->boundary, 0);
+  EXPECT_EQ(e->face, 2);  // -y
+  EXPECT_NEAR(e->crossing.y(), -0.12, 1e-6);
+}
+
+// A closed mesh holds fluid on the side its initial particles are: the cube of
+// mesh_container.json (+-0.1 m) is a container for its water ball, and an
+// obstacle in a scene that starts with no particle near it.
+TEST(WallGuards, ClosedMeshIsAContainerOrAnObstacleByWhereTheFluidStarts) {
+  const Scene scene = loadScene(test::sourcePath("tests/data/mesh_container.json"));
+  const std::vector<Vec3> ball = {{0, 0, 0}, {0.01f, 0, 0}, {0, 0.01f, 0}};
+  const WallGuards container = buildWallGuards(scene, ball, 0.008, 0.02);
+  const WallGuards obstacle = buildWallGuards(scene, {}, 0.008, 0.02);
+  auto escapes = [](const WallGuards& g, Vec3 from, Vec3 to) {
+    return findWallEscape(g, {to}, {to - from}, Real(1)).has_value();
+  };
+  // The mesh's far side is 1.5 dx = 0.012 m past its faces.
+  const Vec3 in(0.095f, 0.02f, 0.01f), out(0.115f, 0.02f, 0.01f), deepIn(0.08f, 0.02f, 0.01f);
+  EXPECT_TRUE(escapes(container, in, out));
+  EXPECT_FALSE(escapes(container, out, in));
+  EXPECT_FALSE(escapes(container, in, {0.105f, 0.02f, 0.01f})) << "within the layer";
+  EXPECT_TRUE(escapes(obstacle, out, deepIn));
+  EXPECT_FALSE(escapes(obstacle, in, out));
+  // The sphere obstacle of that scene (centre (0.05, -0.1, 0), r = 0.03): entering it is caught.
+  EXPECT_TRUE(escapes(container, {0.05f, -0.06f, 0}, {0.05f, -0.09f, 0}));  // guard at r - 1.5 dx = 0.018
+  EXPECT_FALSE(escapes(container, {0.05f, -0.06f, 0}, {0.05f, -0.075f, 0}));
 }

@@ -80,18 +80,21 @@ TEST(Checkpoint, DamagedTruncatedAndForeignFilesAreRefused) {
 
 // `silt run` stopped by SIGINT writes a checkpoint and exits with 130;
 // `silt run --resume DIR` continues, and every frame equals, byte for byte,
-// the frame of an uninterrupted run. Water with sand, absorption and a jet;
-// and plain water.
+// the frame of an uninterrupted run. Water on sand with absorption and a jet;
+// oversaturated sand emitting water; and plain water.
 TEST(Checkpoint, InterruptedAndResumedRunMatchesUninterrupted) {
   const std::string silt = SILT_BINARY;
   struct Case {
-    std::string scene, spacing, end;
+    std::string scene, spacing, end, extra, mustHappen;  // mustHappen: a stats key that must end above 0
   };
-  for (const Case& c : {Case{"scenes/pour_on_sand.json", "0.006", "0.5"}, Case{"scenes/dam_break.json", "0.003", "0.4"}}) {
+  for (const Case& c : {Case{"scenes/pour_on_sand.json", "0.006", "0.5", "", "absorbedParticles"},
+                        Case{"tests/data/oversaturated.json", "0.004", "0.3",
+                             " --set bodies.0.saturation=1.3 --set output.fps=50", "emittedParticles"},
+                        Case{"scenes/dam_break.json", "0.003", "0.4", "", ""}}) {
     SCOPED_TRACE(c.scene);
     const std::string scene = test::sourcePath(c.scene);
     const std::string args = " --threads 2 -q --set simulation.particleSpacing=" + c.spacing +
-                             " --set output.checkpointEvery=3 --set 'output.formats=[\"ply\"]' --end " + c.end;
+                             " --set output.checkpointEvery=3 --set 'output.formats=[\"ply\"]' --end " + c.end + c.extra;
     const fs::path whole = freshDir("whole"), parts = freshDir("parts");
     ASSERT_EQ(runCommand(silt + " run " + scene + " -o " + whole.string() + args), 0);
     const int stopped = runCommand("timeout -s INT --preserve-status 3 " + silt + " run " + scene + " -o " +
@@ -108,11 +111,16 @@ TEST(Checkpoint, InterruptedAndResumedRunMatchesUninterrupted) {
       ++frames;
     }
     EXPECT_GE(frames, 15);
-    // The resumed stats.jsonl has one line per frame.
+    // The resumed stats.jsonl has one line per frame, and the last says the porous event happened.
     std::ifstream stats(parts / "stats.jsonl");
     int lines = 0;
-    for (std::string line; std::getline(stats, line);) ++lines;
+    std::string last;
+    for (std::string line; std::getline(stats, line);) {
+      ++lines;
+      last = line;
+    }
     EXPECT_EQ(lines, frames);
+    if (!c.mustHappen.empty()) EXPECT_GT(nlohmann::json::parse(last)["water"][c.mustHappen].get<double>(), 0) << last;
   }
 }
 

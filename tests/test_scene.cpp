@@ -114,6 +114,23 @@ TEST(ShippedScenes, EveryOneBuildsAndSteps) {
 // A sound speed far too low lets the water compress by half: the run stops in
 // the density stage with exit code 3, naming the particle and the limit, and
 // the frames written before it stay.
+// A water ball thrown at 10 m/s into a container whose sound speed (2 m/s)
+// cannot stop it: it goes through the +x wall after frame 1. The run stops
+// with exit 3, names the particle, the wall and the face, and keeps frame 1's
+// checkpoint, from which it resumes.
+TEST(SimulationErrors, AParticleThroughAWallStopsTheRunWithThree) {
+  const fs::path dir = fs::temp_directory_path() / "silt_wall_escape";
+  fs::remove_all(dir);
+  const CommandResult r = runSilt("run " + test::sourcePath("tests/data/escape.json") + " -o " + dir.string() + " -q");
+  EXPECT_EQ(r.exitCode, 3) << r.output;
+  EXPECT_NE(r.output.find("the integration stage"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("passed through boundaries[0] (box container, +x face)"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("the last good checkpoint is"), std::string::npos) << r.output;
+  EXPECT_TRUE(fs::exists(dir / "particles_000001.ply"));
+  EXPECT_TRUE(fs::exists(dir / "checkpoint.silt"));
+  EXPECT_FALSE(fs::exists(dir / "particles_000002.ply"));
+}
+
 TEST(SimulationErrors, DensityErrorAboveTheLimitExitsWithThree) {
   const fs::path dir = fs::temp_directory_path() / "silt_density_error";
   fs::remove_all(dir);

@@ -12,7 +12,11 @@
 #include "silt/app/bench.h"
 #include "silt/app/progress.h"
 #include "silt/boundary/mesh.h"
+#include "silt/io/atomic_file.h"
 #include "silt/io/checkpoint.h"
+#include "silt/io/frame.h"
+#include "silt/io/frame_reader.h"
+#include "silt/render/render_run.h"
 #include "silt/io/output_directory.h"
 #include "silt/scene/scene_parser.h"
 #include "silt/sim/run.h"
@@ -32,6 +36,7 @@ struct RunOptions {
   std::vector<std::string> sets;
   double endTime = -1;
   bool quiet = false;
+  bool noPreview = false;
 };
 
 constexpr int kExitInterrupted = 130;  // 128 + SIGINT, as shells report it
@@ -98,6 +103,19 @@ int runCommand(const RunOptions& o) {
     OutputDirectory out(dir, world.scene.output.formats, resuming ? firstFrame : 0, schedule.fps);
     if (!resuming) out.writeRunInfo(world, threads);
     ProgressReporter progress(o.quiet);
+    const VisualScene visual = makeVisualScene(world.scene);
+    // The automatic camera frames frame 0 (as `silt render` does), read back when resuming.
+    Vec3d viewLo = world.scene.domainMin, viewHi = world.scene.domainMax;
+    bool framed = false;
+    if (resuming && std::filesystem::exists(dir + "/particles_000000.ply")) {
+      try {
+        framingBounds(visual, readPlyFrame(dir + "/particles_000000.ply"), viewLo, viewHi);
+        framed = true;
+      } catch (const std::exception&) {
+      }
+    }
+    double meshingSeconds = 0;
+    int meshedFrames = 0;
     const double start = omp_get_wtime();
     const std::uint64_t particleStepsBefore = world.particleSteps;
     const bool finished = runFrames(
@@ -105,6 +123,15 @@ int runCommand(const RunOptions& o) {
         [&](const World& w, int frame) {
           const double wall = omp_get_wtime() - start;
           out.writeFrame(w, frame, wall);
+          if (!framed || w.scene.output.surfaces) {
+            const Frame f = collectFrame(w, frame);
+            if (!framed) framingBounds(visual, f, viewLo, viewHi);
+            framed = true;
+            if (w.scene.output.surfaces) {
+              meshingSeconds += writeFrameSurfaces(visual, f, dir);
+              ++meshedFrames;
+            }
+          }
           lastFrame = frame;
           if (checkpointEvery > 0 && frame > 0 && frame % checkpointEvery == 0) writeCheckpoint(w, frame, checkpointPath);
           progress.update({w.time, schedule.endTime, frame, schedule.frameCount(), (unsigned long long)w.steps,
@@ -125,6 +152,17 @@ int runCommand(const RunOptions& o) {
                    formatDuration(wall).c_str(),
                    wall > 0 ? 1e-6 * double(world.particleSteps - particleStepsBefore) / wall : 0.0,
                    describeStageSplit(world.times).c_str());
+    if (!o.quiet && meshedFrames > 0)
+      std::fprintf(stderr, "surfaces: %d frames, %.2f s meshing per frame\n", meshedFrames, meshingSeconds / meshedFrames);
+    if (world.scene.output.preview && !o.noPreview) {
+      const double renderStart = omp_get_wtime();
+      const Camera camera = makeCamera(world.scene.camera, viewLo, viewHi, 640, 480);
+      writeFileAtomically(dir + "/preview.png",
+                          encodePng(renderPreviewFrame(visual, camera, collectFrame(world, lastFrame))));
+      if (!o.quiet)
+        std::fprintf(stderr, "preview: %s/preview.png (%.2f s; silt render %s for every frame)\n", dir.c_str(),
+                     omp_get_wtime() - renderStart, dir.c_str());
+    }
   } catch (const SimulationError& e) {
     std::fprintf(stderr, "\nsilt: simulation failed: %s\n", e.what());
     if (std::filesystem::exists(checkpointPath))
@@ -158,6 +196,35 @@ int main(int argc, char** argv) {
   runApp->add_option("--end", run.endTime, "Simulated end time in s (same as --set simulation.endTime=T)")
       ->check(CLI::NonNegativeNumber);
   runApp->add_flag("-q,--quiet", run.quiet, "No progress output");
+  runApp->add_flag("--no-preview", run.noPreview, "Do not render preview.png of the last frame at the end");
+
+  silt::RenderOptions render;
+  CLI::App* renderApp = app.add_subcommand(
+      "render", "Render a run's frames to DIR/render/frame_NNNNNN.png (preview: built in; final: POV-Ray)");
+  renderApp->add_option("dir", render.runDir, "Output folder of a silt run (with run.json and particles_*.ply)")
+      ->required();
+  renderApp->add_option("--camera", render.camera,
+                        "Camera as JSON, e.g. '{\"position\": [0.5, 0.4, 0.8], \"lookAt\": [0, 0.05, 0], \"fov\": 40}' "
+                        "(default: the scene's \"camera\", else framed on the scene)");
+  renderApp->add_option("--quality", render.quality, "preview (built-in splatting, about a second a frame) or final (POV-Ray)")
+      ->check(CLI::IsMember({"preview", "final"}));
+  renderApp->add_flag("--video", render.video, "Also assemble render/video.mp4 with ffmpeg (at the scene's fps)");
+  renderApp->add_option("--width", render.width, "Image width in pixels")->check(CLI::Range(16, 8192));
+  renderApp->add_option("--height", render.height, "Image height in pixels")->check(CLI::Range(16, 8192));
+  renderApp->add_option("--frames", render.frames, "Frames to render: A:B, A:, :B, N or last (default: all)");
+  renderApp->add_flag("-q,--quiet", render.quiet, "No progress output");
+
+  silt::SurfaceOptions surface;
+  CLI::App* surfaceApp = app.add_subcommand(
+      "surface", "Mesh a run's frames: surface_{water,sand}_NNNNNN.ply, levelset_NNNNNN.vdb, grains_NNNNNN.ply");
+  surfaceApp->add_option("dir", surface.runDir, "Output folder of a silt run")->required();
+  surfaceApp->add_option("--frames", surface.frames, "Frames to mesh: A:B, A:, :B, N or last (default: all)");
+  surfaceApp->add_option("--voxel", surface.voxel, "Voxel size in m (default: the scene's output.surfaceVoxel, 0 = dx/2)")
+      ->check(CLI::NonNegativeNumber);
+  surfaceApp->add_option("--smoothing", surface.smoothing, "Mean-curvature smoothing passes (default: the scene's, 2)")
+      ->check(CLI::Range(0, 20));
+  surfaceApp->add_flag("--obj", surface.obj, "Also write the meshes as OBJ");
+  surfaceApp->add_flag("-q,--quiet", surface.quiet, "No progress output");
 
   silt::BenchOptions bench;
   CLI::App* benchApp = app.add_subcommand("bench", "Measure WCSPH throughput (particle-steps per second) and the stage split");
@@ -180,6 +247,17 @@ int main(int argc, char** argv) {
     return code == 0 ? 0 : kExitBadInput;
   }
   if (*runApp) return runCommand(run);
+  if (*renderApp || *surfaceApp) {
+    try {
+      return *renderApp ? silt::renderRun(render) : silt::surfaceRun(surface);
+    } catch (const silt::SceneError& e) {
+      std::fprintf(stderr, "silt: error: %s\n", e.what());
+      return kExitBadInput;
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "silt: error: %s\n", e.what());
+      return kExitBadInput;
+    }
+  }
   if (*benchApp) {
     try {
       return silt::runBench(bench);

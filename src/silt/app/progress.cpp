@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <cmath>
+#include <utility>
 
 namespace silt {
 
@@ -34,6 +35,26 @@ void ProgressReporter::update(const ProgressSample& s) {
 }
 
 void ProgressReporter::finish() {
+  if (terminal_ && wrote_ && !quiet_) std::fprintf(stderr, "\n");
+}
+
+TaskProgress::TaskProgress(std::string what, std::size_t total, bool quiet)
+    : what_(std::move(what)), total_(total), quiet_(quiet), terminal_(isatty(fileno(stderr)) != 0) {}
+
+void TaskProgress::update(std::size_t done, double wallSeconds) {
+  if (quiet_) return;
+  const double eta = done > 0 ? wallSeconds * double(total_ - done) / double(done) : NAN;
+  char line[256];
+  std::snprintf(line, sizeof line, "%s %zu/%zu  %.2f s each  elapsed %s  ETA %s", what_.c_str(), done, total_,
+                done > 0 ? wallSeconds / double(done) : 0.0, formatDuration(wallSeconds).c_str(),
+                formatDuration(eta).c_str());
+  if (terminal_) std::fprintf(stderr, "\r\033[K%s", line);
+  else std::fprintf(stderr, "%s\n", line);
+  std::fflush(stderr);
+  wrote_ = true;
+}
+
+void TaskProgress::finish() {
   if (terminal_ && wrote_ && !quiet_) std::fprintf(stderr, "\n");
 }
 

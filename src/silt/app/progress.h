@@ -26,6 +26,20 @@ class ProgressReporter {
   bool wrote_ = false;
 };
 
+// Progress of a batch of items (frames rendered or meshed): "what k/N, ETA".
+class TaskProgress {
+ public:
+  TaskProgress(std::string what, std::size_t total, bool quiet);
+  void update(std::size_t done, double wallSeconds);
+  void finish();
+
+ private:
+  std::string what_;
+  std::size_t total_;
+  bool quiet_, terminal_;
+  bool wrote_ = false;
+};
+
 std::string formatDuration(double seconds);
 
 }  // namespace silt

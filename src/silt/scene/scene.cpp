@@ -100,7 +100,17 @@ OrderedJson sceneToJson(const Scene& scene) {
   j["boundaries"] = boundaries;
   j["output"] = {{"fps", scene.output.fps},
                  {"formats", scene.output.formats},
-                 {"checkpointEvery", scene.output.checkpointEvery}};
+                 {"checkpointEvery", scene.output.checkpointEvery},
+                 {"surfaces", scene.output.surfaces},
+                 {"surfaceFormats", scene.output.surfaceFormats},
+                 {"surfaceVoxel", scene.output.surfaceVoxel},
+                 {"surfaceSmoothing", scene.output.surfaceSmoothing},
+                 {"grainsPerParticle", scene.output.grainsPerParticle},
+                 {"preview", scene.output.preview}};
+  if (scene.camera.given)
+    j["camera"] = {{"position", {scene.camera.position.x(), scene.camera.position.y(), scene.camera.position.z()}},
+                   {"lookAt", {scene.camera.lookAt.x(), scene.camera.lookAt.y(), scene.camera.lookAt.z()}},
+                   {"fov", scene.camera.fov}};
   return j;
 }
 

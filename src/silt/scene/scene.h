@@ -102,6 +102,19 @@ struct OutputSpec {
   double fps = 30;
   std::vector<std::string> formats{"vtu", "ply"};
   int checkpointEvery = 10;  // frames between checkpoints (0: none); also on SIGINT/SIGTERM
+  bool surfaces = false;     // per frame: water and sand meshes, their level sets (.vdb) and the grains
+  std::vector<std::string> surfaceFormats{"ply"};  // meshes: "ply" (binary), "obj"
+  double surfaceVoxel = 0;   // m; 0 = particleSpacing / 2
+  int surfaceSmoothing = 2;  // mean-curvature smoothing passes of the level set
+  int grainsPerParticle = 10;
+  bool preview = true;       // preview.png of the last frame at the end of `silt run`
+};
+
+// The view of renders; not given: framed on the domain.
+struct CameraSpec {
+  bool given = false;
+  Vec3d position{0, 0, 1}, lookAt{0, 0, 0};
+  double fov = 40;  // vertical, degrees
 };
 
 struct Scene {
@@ -113,6 +126,7 @@ struct Scene {
   std::vector<EmitterSpec> emitters;
   std::vector<BoundarySpec> boundaries;
   OutputSpec output;
+  CameraSpec camera;
 };
 
 // The scene with every default filled in, as run.json records it.

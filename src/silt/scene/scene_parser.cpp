@@ -380,7 +380,35 @@ Scene parseScene(const OrderedJson& document, const std::string& file) {
     }
     scene.output.checkpointEvery = int(o.number("checkpointEvery", scene.output.checkpointEvery, 0, 1e6,
                                                 "an integer in [0, 1000000] (frames between checkpoints, 0 = none)"));
+    scene.output.surfaces = o.boolean("surfaces", scene.output.surfaces);
+    if (o.has("surfaceFormats")) {
+      const OrderedJson& f = o.raw("surfaceFormats");
+      if (!f.is_array()) fail(file, "output.surfaceFormats", describe(f), "an array of \"ply\", \"obj\"");
+      scene.output.surfaceFormats.clear();
+      for (const auto& item : f)
+        scene.output.surfaceFormats.push_back(o.checkedString(item, "output.surfaceFormats", {"ply", "obj"}));
+    }
+    scene.output.surfaceVoxel =
+        o.number("surfaceVoxel", scene.output.surfaceVoxel, 0, 10, "in [0, 10] (m; 0 = particleSpacing / 2)");
+    if (scene.output.surfaceVoxel > 0 && scene.output.surfaceVoxel < scene.simulation.particleSpacing / 8)
+      fail(file, "output.surfaceVoxel", describe(o.raw("surfaceVoxel")),
+           "0 or at least particleSpacing / 8 = " + std::to_string(scene.simulation.particleSpacing / 8) + " m");
+    scene.output.surfaceSmoothing = o.integer("surfaceSmoothing", scene.output.surfaceSmoothing, 0, 20, "in [0, 20]");
+    scene.output.grainsPerParticle =
+        o.integer("grainsPerParticle", scene.output.grainsPerParticle, 1, 64, "in [1, 64]");
+    scene.output.preview = o.boolean("preview", scene.output.preview);
     o.rejectUnknownKeys();
+  }
+
+  if (top.has("camera")) {
+    ObjectReader c = top.object("camera");
+    scene.camera.given = true;
+    scene.camera.position = c.vec3("position", scene.camera.position, true);
+    scene.camera.lookAt = c.vec3("lookAt", scene.camera.lookAt, true);
+    scene.camera.fov = c.number("fov", scene.camera.fov, 1, 170, "in [1, 170] (degrees, vertical)");
+    if ((scene.camera.position - scene.camera.lookAt).norm() < 1e-9)
+      fail(file, "camera.lookAt", describe(c.raw("lookAt")), "a point other than camera.position");
+    c.rejectUnknownKeys();
   }
 
   top.rejectUnknownKeys();

@@ -2,6 +2,7 @@
 #include <cstdio>
 
 #include "silt/boundary/sampling.h"
+#include "silt/boundary/wall_guard.h"
 #include "silt/fluid/tait.h"
 #include "silt/porous/darcy.h"
 #include "silt/scene/fill.h"
@@ -203,6 +204,7 @@ World buildWorld(const Scene& sceneIn) {
     }
   }
   finalizeBoundary(world.boundary, world.kernel, p.domainMin, p.domainMax - p.domainMin);
+  world.wallGuards = buildWallGuards(scene, world.particles.position, dx, p.supportRadius);
 
   for (std::size_t k = 0; k < scene.emitters.size(); ++k)
     world.emitters.push_back(makeEmitter(scene.emitters[k], dx, std::uint64_t(sim.seed), k));

@@ -4,11 +4,13 @@
 
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <cstdio>
 #include <sstream>
 
 #include "silt/boundary/stickiness.h"
 #include "silt/boundary/wall_friction.h"
+#include "silt/boundary/wall_guard.h"
 #include "silt/fluid/density.h"
 #include "silt/fluid/forces.h"
 #include "silt/fluid/tait.h"
@@ -82,6 +84,28 @@ void checkDensity(const World& world) {
     << ps.density[worstIndex] << ", pressure " << ps.pressure[worstIndex] << ", velocity ("
     << ps.velocity[worstIndex].transpose() << ")), more than simulation.maxDensityError = "
     << world.params.maxDensityError << ". Try a larger simulation.speedOfSound or a smaller maxTimeStep or cfl.";
+  throw SimulationError(s.str());
+}
+
+// After the positions move: a particle that passed through a wall means the
+// walls no longer hold the flow (too large a step for the speed, or a wall
+// thinner than the particles).
+void checkWallEscape(const World& world, Real dt) {
+  const std::optional<WallEscape> escape =
+      findWallEscape(world.wallGuards, world.particles.position, world.particles.velocity, dt);
+  if (!escape) return;
+  const ParticleStore& ps = world.particles;
+  const std::size_t i = escape->particle;
+  static const char* faces[] = {"-x", "+x", "-y", "+y", "-z", "+z"};
+  std::ostringstream s;
+  s << "the integration stage at t = " << world.time + dt << " s (step " << world.steps << "): particle id " << ps.id[i]
+    << " (material " << world.scene.materials[ps.material[i]].name << ") passed through boundaries["
+    << escape->boundary << "] (" << world.wallGuards.wallNames[escape->boundary];
+  if (escape->face >= 0) s << ", " << faces[escape->face] << " face";
+  s << "): it moved from (" << escape->from.transpose() << ") to (" << escape->to.transpose()
+    << ") with velocity (" << ps.velocity[i].transpose() << "), through the wall's far side at ("
+    << escape->crossing.transpose() << "); density " << ps.density[i] << ", pressure " << ps.pressure[i]
+    << ". Try a smaller simulation.maxTimeStep or cfl, a larger speedOfSound, or a wall thicker than the spacing.";
   throw SimulationError(s.str());
 }
 
@@ -186,6 +210,7 @@ void step(World& world, Real dt) {
   if (p.xsph > 0) applyXsph(ps, world.fluidNeighbours, world.kernel, p.xsph, world.velocityCorrection);
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < n; ++i) ps.position[i] += dt * ps.velocity[i];
+  checkWallEscape(world, dt);
   lap(times.integration);
 
   world.particleSteps += n;

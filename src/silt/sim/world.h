@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "silt/boundary/boundary_particles.h"
+#include "silt/boundary/wall_guard.h"
 #include "silt/core/kernel.h"
 #include "silt/core/material.h"
 #include "silt/core/neighbour_grid.h"
@@ -65,6 +66,7 @@ struct World {
   std::vector<MaterialParams> materials;
   ParticleStore particles;
   BoundaryParticles boundary;
+  WallGuards wallGuards;  // a particle passing through a wall stops the run
   std::vector<EmitterState> emitters;
   bool hasSand = false;  // the granular stages run only then
   bool hasStickyWalls = false;  // a boundary with stickiness > 0

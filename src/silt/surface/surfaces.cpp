@@ -1,0 +1,224 @@
+#include "silt/surface/surfaces.h"
+
+#include <openvdb/openvdb.h>
+#include <openvdb/tools/LevelSetFilter.h>
+#include <openvdb/tools/ParticlesToLevelSet.h>
+#include <openvdb/tools/VolumeToMesh.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <stdexcept>
+#include <map>
+#include <mutex>
+#include <sstream>
+
+#include "silt/core/neighbour_grid.h"
+#include "silt/io/frame_reader.h"
+#include "silt/surface/grains.h"
+
+namespace silt {
+namespace {
+
+// The particle list that ParticlesToLevelSet asks for.
+struct SphereList {
+  using PosType = openvdb::Vec3R;
+  const std::vector<openvdb::Vec3R>* points;
+  double radius;
+  std::size_t size() const { return points->size(); }
+  void getPos(std::size_t n, openvdb::Vec3R& xyz) const { xyz = (*points)[n]; }
+  void getPosRad(std::size_t n, openvdb::Vec3R& xyz, openvdb::Real& r) const {
+    xyz = (*points)[n];
+    r = radius;
+  }
+};
+
+void initializeOpenVdb() {
+  static std::once_flag once;
+  std::call_once(once, [] { openvdb::initialize(); });
+}
+
+// A level set whose zero crossing wraps the particles as they fill space:
+// spheres of radius dx (overlapping, so the union is smooth), moved in by
+// dx / 2 so that a lattice block of n^3 particles meshes to about (n dx)^3.
+openvdb::FloatGrid::Ptr levelSetOf(const std::vector<openvdb::Vec3R>& points, const SurfaceParams& p,
+                                   const std::string& name) {
+  const double voxel = p.voxel > 0 ? p.voxel : 0.5 * p.spacing;
+  const double halfWidth = std::max(3.0, 0.5 * p.spacing / voxel + 2.0);
+  openvdb::FloatGrid::Ptr grid = openvdb::createLevelSet<openvdb::FloatGrid>(voxel, halfWidth);
+  grid->setName(name);
+  if (points.empty()) return grid;
+  openvdb::tools::ParticlesToLevelSet<openvdb::FloatGrid> raster(*grid);
+  raster.setRmin(0.5);
+  raster.rasterizeSpheres(SphereList{&points, p.spacing});
+  raster.finalize(true);
+  openvdb::tools::LevelSetFilter<openvdb::FloatGrid> filter(*grid);
+  filter.offset(float(0.5 * p.spacing));  // positive offset erodes
+  for (int k = 0; k < p.smoothing; ++k) filter.meanCurvature();
+  return grid;
+}
+
+SurfaceMesh meshOf(const openvdb::FloatGrid& grid) {
+  std::vector<openvdb::Vec3s> points;
+  std::vector<openvdb::Vec3I> triangles;
+  std::vector<openvdb::Vec4I> quads;
+  openvdb::tools::volumeToMesh(grid, points, triangles, quads, 0.0, 0.0);
+  SurfaceMesh m;
+  m.vertices.reserve(points.size());
+  for (const auto& v : points) m.vertices.push_back({v.x(), v.y(), v.z()});
+  for (const auto& t : triangles) m.triangles.push_back({t.x(), t.y(), t.z()});
+  for (const auto& q : quads) {
+    m.triangles.push_back({q.x(), q.y(), q.z()});
+    m.triangles.push_back({q.x(), q.z(), q.w()});
+  }
+  if (m.volume() < 0)
+    for (auto& t : m.triangles) std::swap(t[1], t[2]);
+  return m;
+}
+
+// Per vertex, the sand particles' saturation within 2 dx, weighted by the
+// poly6 shape (1 - r^2/R^2)^3; the nearest particle's where none is that close.
+void sampleSaturation(SurfaceMesh& mesh, const std::vector<Vec3>& sand, const std::vector<float>& saturation,
+                      double spacing) {
+  mesh.saturation.assign(mesh.vertices.size(), 0.0f);
+  if (sand.empty()) return;
+  const Real radius = Real(2 * spacing);
+  Vec3 lo = sand[0], hi = sand[0];
+  for (const Vec3& x : sand) {
+    lo = lo.cwiseMin(x);
+    hi = hi.cwiseMax(x);
+  }
+  lo.array() -= 2 * radius;
+  hi.array() += 2 * radius;
+  UniformGrid grid;
+  grid.build(sand, lo, hi - lo, radius);
+#pragma omp parallel for schedule(static)
+  for (std::size_t v = 0; v < mesh.vertices.size(); ++v) {
+    const Vec3 x(mesh.vertices[v][0], mesh.vertices[v][1], mesh.vertices[v][2]);
+    double weight = 0, sum = 0, nearest = 1e30;
+    float nearestValue = 0;
+    grid.forEachCandidate(x, [&](std::uint32_t j, const Vec3& xj) {
+      const double r2 = (x - xj).squaredNorm(), q = 1 - r2 / double(radius * radius);
+      if (r2 < nearest) {
+        nearest = r2;
+        nearestValue = saturation[j];
+      }
+      if (q <= 0) return;
+      weight += q * q * q;
+      sum += q * q * q * saturation[j];
+    });
+    mesh.saturation[v] = weight > 0 ? float(sum / weight) : nearestValue;
+  }
+}
+
+template <typename T>
+void append(std::string& out, const T& value) {
+  char bytes[sizeof(T)];
+  std::memcpy(bytes, &value, sizeof(T));
+  out.append(bytes, sizeof(T));
+}
+
+}  // namespace
+
+double SurfaceMesh::volume() const {
+  double v = 0;
+  for (const auto& t : triangles) {
+    const auto &a = vertices[t[0]], &b = vertices[t[1]], &c = vertices[t[2]];
+    v += double(a[0]) * (double(b[1]) * c[2] - double(b[2]) * c[1]) -
+         double(a[1]) * (double(b[0]) * c[2] - double(b[2]) * c[0]) +
+         double(a[2]) * (double(b[0]) * c[1] - double(b[1]) * c[0]);
+  }
+  return v / 6;
+}
+
+bool SurfaceMesh::isClosed() const {
+  std::map<std::pair<std::uint32_t, std::uint32_t>, int> edges;
+  for (const auto& t : triangles)
+    for (int k = 0; k < 3; ++k) ++edges[std::minmax(t[k], t[(k + 1) % 3])];
+  return !edges.empty() && std::all_of(edges.begin(), edges.end(), [](const auto& e) { return e.second == 2; });
+}
+
+Surfaces buildSurfaces(const Frame& frame, const std::vector<bool>& isSand, int waterMaterial,
+                       const SurfaceParams& params, const std::string& vdbPath) {
+  initializeOpenVdb();
+  const std::vector<float> material = frameColumn(frame, "material");
+  std::vector<float> saturation = frameColumn(frame, "saturation");
+  if (saturation.empty()) saturation.assign(frame.count, 0.0f);
+  std::vector<openvdb::Vec3R> water, sand;
+  std::vector<Vec3> sandPoints;
+  std::vector<float> sandSaturation;
+  for (std::size_t i = 0; i < frame.count; ++i) {
+    const int m = material.empty() ? 0 : int(material[i]);
+    const openvdb::Vec3R x(frame.position[3 * i], frame.position[3 * i + 1], frame.position[3 * i + 2]);
+    if (m == waterMaterial) water.push_back(x);
+    else if (m >= 0 && std::size_t(m) < isSand.size() && isSand[m]) {
+      sand.push_back(x);
+      sandPoints.emplace_back(Real(x.x()), Real(x.y()), Real(x.z()));
+      sandSaturation.push_back(saturation[i]);
+    }
+  }
+  Surfaces s;
+  openvdb::FloatGrid::Ptr waterGrid = levelSetOf(water, params, "water");
+  openvdb::FloatGrid::Ptr sandGrid = levelSetOf(sand, params, "sand");
+  s.water = meshOf(*waterGrid);
+  s.sand = meshOf(*sandGrid);
+  sampleSaturation(s.sand, sandPoints, sandSaturation, params.spacing);
+  if (!vdbPath.empty()) {
+    // Written whole under a temporary name, then renamed into place.
+    const std::string temporary = vdbPath + ".tmp";
+    openvdb::io::File file(temporary);
+    file.write(openvdb::GridPtrVec{waterGrid, sandGrid});
+    file.close();
+    std::error_code error;
+    std::filesystem::rename(temporary, vdbPath, error);
+    if (error) throw std::runtime_error(vdbPath + ": cannot write: " + error.message());
+  }
+  return s;
+}
+
+std::string encodeMeshPly(const SurfaceMesh& m) {
+  const bool withSaturation = m.saturation.size() == m.vertices.size() && !m.vertices.empty();
+  std::ostringstream header;
+  header << "ply\nformat binary_little_endian 1.0\ncomment silt surface\nelement vertex " << m.vertices.size()
+         << "\nproperty float x\nproperty float y\nproperty float z\n"
+         << (withSaturation ? "property float saturation\nproperty uchar red\nproperty uchar green\nproperty uchar blue\n" : "")
+         << "element face " << m.triangles.size() << "\nproperty list uchar uint vertex_indices\nend_header\n";
+  std::string out = header.str();
+  for (std::size_t v = 0; v < m.vertices.size(); ++v) {
+    for (float x : m.vertices[v]) append(out, x);
+    if (withSaturation) {
+      append(out, m.saturation[v]);
+      const std::array<float, 3> c = sandColour(m.saturation[v]);
+      for (float x : c) append(out, std::uint8_t(255 * x + 0.5f));
+    }
+  }
+  for (const auto& t : m.triangles) {
+    append(out, std::uint8_t(3));
+    for (std::uint32_t i : t) append(out, i);
+  }
+  return out;
+}
+
+std::string encodeMeshObj(const SurfaceMesh& m) {
+  const bool withSaturation = m.saturation.size() == m.vertices.size() && !m.vertices.empty();
+  std::string out = "# silt surface\n";
+  char line[160];
+  for (std::size_t v = 0; v < m.vertices.size(); ++v) {
+    const auto& x = m.vertices[v];
+    if (withSaturation) {
+      const std::array<float, 3> c = sandColour(m.saturation[v]);
+      std::snprintf(line, sizeof line, "v %.7g %.7g %.7g %.4f %.4f %.4f\n", x[0], x[1], x[2], c[0], c[1], c[2]);
+    } else {
+      std::snprintf(line, sizeof line, "v %.7g %.7g %.7g\n", x[0], x[1], x[2]);
+    }
+    out += line;
+  }
+  for (const auto& t : m.triangles) {
+    std::snprintf(line, sizeof line, "f %u %u %u\n", t[0] + 1, t[1] + 1, t[2] + 1);
+    out += line;
+  }
+  return out;
+}
+
+}  // namespace silt
