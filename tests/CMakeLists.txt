@@ -15,6 +15,7 @@ add_executable(silt_tests
   test_granular.cpp
   test_porous.cpp
   test_checkpoint.cpp
+  test_visual.cpp
 )
 target_link_libraries(silt_tests PRIVATE silt_visual GTest::gtest)
 target_compile_definitions(silt_tests PRIVATE

@@ -11,22 +11,8 @@
 using namespace silt;
 namespace fs = std::filesystem;
 
-namespace {
-struct CommandResult {
-  int exitCode;
-  std::string output;
-};
-
-CommandResult runSilt(const std::string& arguments) {
-  const std::string command = std::string(SILT_BINARY) + " " + arguments + " 2>&1";
-  FILE* pipe = popen(command.c_str(), "r");
-  std::string output;
-  char buffer[4096];
-  while (std::size_t n = std::fread(buffer, 1, sizeof buffer, pipe)) output.append(buffer, n);
-  const int status = pclose(pipe);
-  return {WEXITSTATUS(status), output};
-}
-}  // namespace
+using test::CommandResult;
+using test::runSilt;
 
 // Every file of the bad-scene corpus is refused with exit code 2, a message
 // that names the file, the JSON path and what is allowed, and no output.

@@ -1,4 +1,7 @@
 #pragma once
+#include <sys/wait.h>
+
+#include <cstdio>
 #include <string>
 #include <vector>
 
@@ -13,6 +16,22 @@ inline std::string sourcePath(const std::string& relative) { return std::string(
 // Loads a shipped scene with overrides and builds it, as `silt run` does.
 inline World loadWorld(const std::string& scene, const std::vector<std::string>& overrides = {}) {
   return buildWorld(loadScene(sourcePath(scene), overrides));
+}
+
+struct CommandResult {
+  int exitCode;
+  std::string output;
+};
+
+// Runs the silt binary with these arguments; stdout and stderr together.
+inline CommandResult runSilt(const std::string& arguments) {
+  const std::string command = std::string(SILT_BINARY) + " " + arguments + " 2>&1";
+  FILE* pipe = popen(command.c_str(), "r");
+  std::string output;
+  char buffer[4096];
+  while (std::size_t n = std::fread(buffer, 1, sizeof buffer, pipe)) output.append(buffer, n);
+  const int status = pclose(pipe);
+  return {WEXITSTATUS(status), output};
 }
 
 }  // namespace silt::test

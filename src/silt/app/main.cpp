@@ -221,7 +221,7 @@ int main(int argc, char** argv) {
   surfaceApp->add_option("--frames", surface.frames, "Frames to mesh: A:B, A:, :B, N or last (default: all)");
   surfaceApp->add_option("--voxel", surface.voxel, "Voxel size in m (default: the scene's output.surfaceVoxel, 0 = dx/2)")
       ->check(CLI::NonNegativeNumber);
-  surfaceApp->add_option("--smoothing", surface.smoothing, "Mean-curvature smoothing passes (default: the scene's, 2)")
+  surfaceApp->add_option("--smoothing", surface.smoothing, "Gaussian smoothing passes of the colour field (default: the scene's output.surfaceSmoothing, 1)")
       ->check(CLI::Range(0, 20));
   surfaceApp->add_flag("--obj", surface.obj, "Also write the meshes as OBJ");
   surfaceApp->add_flag("-q,--quiet", surface.quiet, "No progress output");

@@ -16,6 +16,13 @@ struct Camera {
   double focalPixels() const;  // pixels per unit of x / z
 };
 
+// A floor to stand the picture on: the plane y = height over [min, max] in x and z.
+struct Floor {
+  bool present = false;
+  float height = 0;
+  float min[2] = {0, 0}, max[2] = {0, 0};
+};
+
 // The scene's camera if it gives one; else one that looks at the box
 // [lo, hi] from the front, right and above and sees all of it.
 Camera makeCamera(const CameraSpec& spec, const Vec3d& lo, const Vec3d& hi, int width, int height);

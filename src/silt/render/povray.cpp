@@ -51,7 +51,7 @@ void mesh2(std::string& out, const SurfaceMesh& m, bool perVertexTextures) {
 
 }  // namespace
 
-std::string writePovScene(const Camera& camera, const Grains& grains, const Surfaces& surfaces) {
+std::string writePovScene(const Camera& camera, const Grains& grains, const Surfaces& surfaces, const Floor& floor) {
   std::string out = "// silt final render (POV-Ray 3.7)\n#version 3.7;\nglobal_settings { assumed_gamma 1.0 }\n";
   const double aspect = double(camera.width) / camera.height;
   const double horizontal = 2 * std::atan(std::tan(0.5 * camera.fov * kPi / 180) * aspect) * 180 / kPi;
@@ -70,6 +70,13 @@ std::string writePovScene(const Camera& camera, const Grains& grains, const Surf
   out += " color rgb 1.0 }\nlight_source { ";
   vec(out, fill.x(), fill.y(), fill.z());
   out += " color rgb 0.35 shadowless }\n";
+  if (floor.present) {
+    out += "box { ";
+    vec(out, floor.min[0], floor.height - 0.01, floor.min[1]);
+    out += ", ";
+    vec(out, floor.max[0], floor.height, floor.max[1]);
+    out += " pigment { checker rgb 0.70 rgb 0.62 scale 0.05 } finish { diffuse 0.8 } }\n";
+  }
   // Sand colours by saturation level: grains opaque; the surface transparent where dry.
   for (int k = 0; k < kLevels; ++k) {
     const float s = float(k) / (kLevels - 1);

@@ -11,7 +11,7 @@
 
 namespace silt {
 
-std::string writePovScene(const Camera& camera, const Grains& grains, const Surfaces& surfaces);
+std::string writePovScene(const Camera& camera, const Grains& grains, const Surfaces& surfaces, const Floor& floor = {});
 
 // Runs povray on dir/name.pov, writing dir/name.png (width x height from the
 // camera). Returns "" on success, else what went wrong (povray's log tail).

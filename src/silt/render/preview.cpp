@@ -63,6 +63,33 @@ Image renderPreview(const Camera& camera, const PreviewScene& scene) {
       b.colour[p] = {albedo[0] * shade, albedo[1] * shade, albedo[2] * shade};
     });
   };
+  // The floor, ray-cast per pixel: a light grey checkerboard of 5 cm squares, lit from above.
+  if (scene.floor.present) {
+    const Vec3d forward = (camera.lookAt - camera.position).normalized();
+    // Row k of the camera basis: world axis k seen in camera space.
+    const Vec3d toRight = camera.toCamera(camera.position + Vec3d::UnitX()),
+                toUp = camera.toCamera(camera.position + Vec3d::UnitY()),
+                toFront = camera.toCamera(camera.position + Vec3d::UnitZ());
+    const double floorLight = 0.38 + 0.62 * std::max(0.0, kLight.dot(toUp));  // the floor's normal is world +y
+    for (int y = 0; y < h; ++y)
+      for (int x = 0; x < w; ++x) {
+        // The ray through the pixel, camera space then world space (the rows of the basis).
+        const Vec3d c((x + 0.5 - 0.5 * w) / focal, -(y + 0.5 - 0.5 * h) / focal, 1.0);
+        const Vec3d d(c.dot(toRight), c.dot(toUp), c.dot(toFront));
+        if (std::abs(d.y()) < 1e-12) continue;
+        const double t = (scene.floor.height - camera.position.y()) / d.y();
+        if (t <= 0) continue;
+        const Vec3d hit = camera.position + t * d;
+        if (hit.x() < scene.floor.min[0] || hit.x() > scene.floor.max[0] || hit.z() < scene.floor.min[1] ||
+            hit.z() > scene.floor.max[1])
+          continue;
+        const std::size_t p = std::size_t(y) * w + x;
+        b.depth[p] = float(t * d.dot(forward));
+        const bool dark = (int(std::floor(hit.x() / 0.05)) + int(std::floor(hit.z() / 0.05))) % 2 != 0;
+        const float grey = (dark ? 0.62f : 0.70f) * float(floorLight);
+        b.colour[p] = {grey, grey, grey * 1.02f};
+      }
+  }
   // Opaque first: grains and other particles; the order is the input order, so the image is deterministic.
   if (scene.grains)
     for (std::size_t k = 0; k < scene.grains->size(); ++k) {

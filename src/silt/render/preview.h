@@ -18,6 +18,7 @@ struct PreviewScene {
   float waterRadius = 0.005f;               // splat radius, m
   std::vector<std::array<float, 3>> other;  // particles of other materials (grey)
   float otherRadius = 0.005f;
+  Floor floor;
 };
 
 // The background colour at pixel row y (a vertical gradient), for tests.

@@ -63,6 +63,26 @@ std::vector<std::array<float, 3>> positionsOf(const Frame& frame, const std::vec
   return out;
 }
 
+// The floor under the scene: the lowest closed bottom of a box container,
+// spread a little beyond the box.
+Floor floorOf(const VisualScene& v) {
+  Floor f;
+  for (const auto& b : v.scene.boundaries) {
+    if (b.shape.kind != ShapeSpec::Kind::Box) continue;
+    if (std::find(b.openFaces.begin(), b.openFaces.end(), "-y") != b.openFaces.end()) continue;
+    const double height = b.shape.min.y() - 2 * v.scene.simulation.particleSpacing;  // under the wall's layers
+    if (f.present && height >= f.height) continue;
+    const Vec3d size = b.shape.max - b.shape.min;
+    f.present = true;
+    f.height = float(height);
+    f.min[0] = float(b.shape.min.x() - 0.25 * size.x());
+    f.min[1] = float(b.shape.min.z() - 0.25 * size.z());
+    f.max[0] = float(b.shape.max.x() + 0.25 * size.x());
+    f.max[1] = float(b.shape.max.z() + 0.25 * size.z());
+  }
+  return f;
+}
+
 }  // namespace
 
 VisualScene makeVisualScene(const Scene& scene) {
@@ -129,6 +149,7 @@ Image renderPreviewFrame(const VisualScene& v, const Camera& camera, const Frame
     return m != v.waterMaterial && !(m >= 0 && std::size_t(m) < v.isSand.size() && v.isSand[m]);
   });
   p.otherRadius = float(0.55 * dx);
+  p.floor = floorOf(v);
   return renderPreview(camera, p);
 }
 
@@ -181,7 +202,7 @@ int renderRun(const RenderOptions& options) {
       const Surfaces s = buildSurfaces(frame, v.isSand, v.waterMaterial, {dx, o.surfaceVoxel, o.surfaceSmoothing});
       const Grains grains = makeGrains(frame, v.isSand, dx, o.grainsPerParticle);
       const std::string stem = "pov_" + std::to_string(frames[k].first);
-      writeFileAtomically((out / (stem + ".pov")).string(), writePovScene(camera, grains, s));
+      writeFileAtomically((out / (stem + ".pov")).string(), writePovScene(camera, grains, s, floorOf(v)));
       const std::string error = runPovray(out.string(), stem, camera, true);
       if (!error.empty()) throw std::runtime_error((out / (stem + ".pov")).string() + ": " + error);
       fs::rename(out / (stem + ".png"), out / name);  // complete: povray wrote it before exiting

@@ -105,7 +105,7 @@ struct OutputSpec {
   bool surfaces = false;     // per frame: water and sand meshes, their level sets (.vdb) and the grains
   std::vector<std::string> surfaceFormats{"ply"};  // meshes: "ply" (binary), "obj"
   double surfaceVoxel = 0;   // m; 0 = particleSpacing / 2
-  int surfaceSmoothing = 2;  // mean-curvature smoothing passes of the level set
+  int surfaceSmoothing = 1;  // Gaussian smoothing passes of the colour field
   int grainsPerParticle = 10;
   bool preview = true;       // preview.png of the last frame at the end of `silt run`
 };

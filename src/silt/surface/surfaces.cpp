@@ -1,8 +1,8 @@
 #include "silt/surface/surfaces.h"
 
 #include <openvdb/openvdb.h>
-#include <openvdb/tools/LevelSetFilter.h>
-#include <openvdb/tools/ParticlesToLevelSet.h>
+#include <openvdb/tools/Filter.h>
+#include <openvdb/tools/MeshToVolume.h>
 #include <openvdb/tools/VolumeToMesh.h>
 
 #include <algorithm>
@@ -14,6 +14,7 @@
 #include <mutex>
 #include <sstream>
 
+#include "silt/core/kernel.h"
 #include "silt/core/neighbour_grid.h"
 #include "silt/io/frame_reader.h"
 #include "silt/surface/grains.h"
@@ -21,49 +22,45 @@
 namespace silt {
 namespace {
 
-// The particle list that ParticlesToLevelSet asks for.
-struct SphereList {
-  using PosType = openvdb::Vec3R;
-  const std::vector<openvdb::Vec3R>* points;
-  double radius;
-  std::size_t size() const { return points->size(); }
-  void getPos(std::size_t n, openvdb::Vec3R& xyz) const { xyz = (*points)[n]; }
-  void getPosRad(std::size_t n, openvdb::Vec3R& xyz, openvdb::Real& r) const {
-    xyz = (*points)[n];
-    r = radius;
-  }
-};
-
 void initializeOpenVdb() {
   static std::once_flag once;
   std::call_once(once, [] { openvdb::initialize(); });
 }
 
-// A level set whose zero crossing wraps the particles as they fill space:
-// spheres of radius dx (overlapping, so the union is smooth), moved in by
-// dx / 2 so that a lattice block of n^3 particles meshes to about (n dx)^3.
-openvdb::FloatGrid::Ptr levelSetOf(const std::vector<openvdb::Vec3R>& points, const SurfaceParams& p,
-                                   const std::string& name) {
+// The colour field c(x) = sum_j V_j W(|x - x_j|) (the paper's section 4;
+// Muller et al. 2003), V_j = dx^3, cubic spline of support 2 dx, sampled on a
+// sparse grid of voxels around the particles. It is 1 inside the fluid and
+// crosses 1/2 half a spacing past the outer particles, where the particles'
+// own volume ends.
+openvdb::FloatGrid::Ptr colourFieldOf(const std::vector<openvdb::Vec3R>& points, const SurfaceParams& p) {
   const double voxel = p.voxel > 0 ? p.voxel : 0.5 * p.spacing;
-  const double halfWidth = std::max(3.0, 0.5 * p.spacing / voxel + 2.0);
-  openvdb::FloatGrid::Ptr grid = openvdb::createLevelSet<openvdb::FloatGrid>(voxel, halfWidth);
-  grid->setName(name);
-  if (points.empty()) return grid;
-  openvdb::tools::ParticlesToLevelSet<openvdb::FloatGrid> raster(*grid);
-  raster.setRmin(0.5);
-  raster.rasterizeSpheres(SphereList{&points, p.spacing});
-  raster.finalize(true);
-  openvdb::tools::LevelSetFilter<openvdb::FloatGrid> filter(*grid);
-  filter.offset(float(0.5 * p.spacing));  // positive offset erodes
-  for (int k = 0; k < p.smoothing; ++k) filter.meanCurvature();
-  return grid;
+  openvdb::FloatGrid::Ptr field = openvdb::FloatGrid::create(0.0f);
+  field->setTransform(openvdb::math::Transform::createLinearTransform(voxel));
+  const CubicSplineKernel kernel(Real(2 * p.spacing));
+  const double volume = p.spacing * p.spacing * p.spacing, support = 2 * p.spacing;
+  const int reach = int(std::ceil(support / voxel));
+  auto accessor = field->getAccessor();
+  for (const auto& x : points) {
+    const openvdb::Coord centre(int(std::lround(x.x() / voxel)), int(std::lround(x.y() / voxel)),
+                                int(std::lround(x.z() / voxel)));
+    for (int k = -reach; k <= reach; ++k)
+      for (int j = -reach; j <= reach; ++j)
+        for (int i = -reach; i <= reach; ++i) {
+          const openvdb::Coord c = centre.offsetBy(i, j, k);
+          const double r = (openvdb::Vec3R(c.x(), c.y(), c.z()) * voxel - x).length();
+          if (r >= support) continue;
+          accessor.setValue(c, accessor.getValue(c) + float(volume * kernel.value(Real(r))));
+        }
+  }
+  if (p.smoothing > 0) openvdb::tools::Filter<openvdb::FloatGrid>(*field).gaussian(1, p.smoothing);
+  return field;
 }
 
-SurfaceMesh meshOf(const openvdb::FloatGrid& grid) {
+SurfaceMesh meshOf(const openvdb::FloatGrid& field) {
   std::vector<openvdb::Vec3s> points;
   std::vector<openvdb::Vec3I> triangles;
   std::vector<openvdb::Vec4I> quads;
-  openvdb::tools::volumeToMesh(grid, points, triangles, quads, 0.0, 0.0);
+  if (field.activeVoxelCount() > 0) openvdb::tools::volumeToMesh(field, points, triangles, quads, 0.5, 0.0);
   SurfaceMesh m;
   m.vertices.reserve(points.size());
   for (const auto& v : points) m.vertices.push_back({v.x(), v.y(), v.z()});
@@ -75,6 +72,21 @@ SurfaceMesh meshOf(const openvdb::FloatGrid& grid) {
   if (m.volume() < 0)
     for (auto& t : m.triangles) std::swap(t[1], t[2]);
   return m;
+}
+
+// The narrow-band level set of a closed mesh (what renderers want from a .vdb).
+openvdb::FloatGrid::Ptr levelSetOf(const SurfaceMesh& mesh, double voxel, const std::string& name) {
+  std::vector<openvdb::Vec3s> points;
+  std::vector<openvdb::Vec3I> triangles;
+  const auto transform = openvdb::math::Transform::createLinearTransform(voxel);
+  for (const auto& v : mesh.vertices) points.emplace_back(v[0], v[1], v[2]);  // world space, as meshToLevelSet takes them
+  for (const auto& t : mesh.triangles) triangles.emplace_back(t[0], t[1], t[2]);
+  openvdb::FloatGrid::Ptr grid =
+      mesh.triangles.empty()
+          ? openvdb::createLevelSet<openvdb::FloatGrid>(voxel, 3.0)
+          : openvdb::tools::meshToLevelSet<openvdb::FloatGrid>(*transform, points, triangles, 3.0f);
+  grid->setName(name);
+  return grid;
 }
 
 // Per vertex, the sand particles' saturation within 2 dx, weighted by the
@@ -159,12 +171,13 @@ Surfaces buildSurfaces(const Frame& frame, const std::vector<bool>& isSand, int 
     }
   }
   Surfaces s;
-  openvdb::FloatGrid::Ptr waterGrid = levelSetOf(water, params, "water");
-  openvdb::FloatGrid::Ptr sandGrid = levelSetOf(sand, params, "sand");
-  s.water = meshOf(*waterGrid);
-  s.sand = meshOf(*sandGrid);
+  s.water = meshOf(*colourFieldOf(water, params));
+  s.sand = meshOf(*colourFieldOf(sand, params));
   sampleSaturation(s.sand, sandPoints, sandSaturation, params.spacing);
   if (!vdbPath.empty()) {
+    const double voxel = params.voxel > 0 ? params.voxel : 0.5 * params.spacing;
+    openvdb::FloatGrid::Ptr waterGrid = levelSetOf(s.water, voxel, "water");
+    openvdb::FloatGrid::Ptr sandGrid = levelSetOf(s.sand, voxel, "sand");
     // Written whole under a temporary name, then renamed into place.
     const std::string temporary = vdbPath + ".tmp";
     openvdb::io::File file(temporary);

@@ -1,10 +1,10 @@
 #pragma once
 // Water and sand surfaces of a frame (the paper's section 4: a surface
-// extracted from the particles, the wet-sand surface faded in by saturation).
-// Each phase's particles are rasterised as spheres into a narrow-band level
-// set (OpenVDB ParticlesToLevelSet), moved in to the particles' own volume,
-// smoothed by mean-curvature flow and meshed (OpenVDB volumeToMesh). The
-// level sets are also written as .vdb, which Blender and Houdini open.
+// extracted with a colour field and marching cubes; the wet-sand surface
+// faded in by saturation). Each phase's colour field is sampled on a sparse
+// OpenVDB grid, smoothed (Gaussian passes) and meshed at c = 1/2 (OpenVDB
+// volumeToMesh); the mesh is turned into a narrow-band level set
+// (meshToLevelSet) written as .vdb, which Blender and Houdini open.
 #include <array>
 #include <cstdint>
 #include <string>
@@ -26,7 +26,7 @@ struct SurfaceMesh {
 struct SurfaceParams {
   double spacing = 0.01;  // particle spacing dx
   double voxel = 0;       // 0: dx / 2
-  int smoothing = 2;      // mean-curvature passes
+  int smoothing = 1;      // Gaussian passes over the colour field (each shrinks a curved surface a little)
 };
 
 struct Surfaces {
