@@ -52,6 +52,7 @@ add_library(silt_core STATIC
   src/silt/boundary/wall_friction.cpp
   src/silt/boundary/stickiness.cpp
   src/silt/boundary/wall_guard.cpp
+  src/silt/boundary/wall_repulsion.cpp
   src/silt/granular/friction.cpp
   src/silt/granular/rigid_clusters.cpp
   src/silt/porous/darcy.cpp

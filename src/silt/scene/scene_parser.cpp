@@ -301,7 +301,7 @@ Scene parseScene(const OrderedJson& document, const std::string& file) {
       if (b.has("saturation")) {
         if (scene.materials[body.material].type != "sand")
           fail(file, b.pathOf("saturation"), describe(b.raw("saturation")), "a saturation only on a sand body");
-        body.saturation = b.number("saturation", 0, 0, 1, "in [0, 1]");
+        body.saturation = b.number("saturation", 0, 0, 2, "in [0, 2] (above 1: oversaturated, the excess drains and is emitted)");
       }
       b.rejectUnknownKeys();
       scene.bodies.push_back(body);

@@ -11,6 +11,7 @@
 #include "silt/boundary/stickiness.h"
 #include "silt/boundary/wall_friction.h"
 #include "silt/boundary/wall_guard.h"
+#include "silt/boundary/wall_repulsion.h"
 #include "silt/fluid/density.h"
 #include "silt/fluid/forces.h"
 #include "silt/fluid/tait.h"
@@ -198,6 +199,7 @@ void step(World& world, Real dt) {
 
   computeFluidAccelerations(ps, world.fluidNeighbours, world.boundary, world.boundaryNeighbours, world.kernel,
                             world.materials, {p.gravity, p.smoothingLength, p.speedOfSound, p.artificialViscosity});
+  applyWallRepulsion(ps, world.boundary, world.boundaryNeighbours, world.materials, p.spacing, p.speedOfSound);
   lap(times.forces);
 
   // Symplectic Euler: the predicted velocity v*, the sand stages on it, then positions.
