@@ -88,7 +88,7 @@ TEST(Checkpoint, InterruptedAndResumedRunMatchesUninterrupted) {
     std::string scene, spacing, end, extra, mustHappen;  // mustHappen: a stats key that must end above 0
   };
   for (const Case& c : {Case{"scenes/pour_on_sand.json", "0.006", "0.5", "", "absorbedParticles"},
-                        Case{"tests/data/oversaturated.json", "0.004", "0.3",
+                        Case{"tests/data/oversaturated.json", "0.004", "0.5",
                              " --set bodies.0.saturation=1.3 --set output.fps=50", "emittedParticles"},
                         Case{"scenes/dam_break.json", "0.003", "0.4", "", ""}}) {
     SCOPED_TRACE(c.scene);
