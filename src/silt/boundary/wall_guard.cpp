@@ -45,7 +45,7 @@ bool isClosed(const TriangleMesh& mesh) {
 
 // The triangle moved depth into the solid, its normal towards the fluid.
 void addTriangle(WallGuards& guards, Vec3d a, Vec3d b, Vec3d c, const Vec3d& towardsFluid, double depth,
-                 int boundary, int face) {
+                 int boundary, int face, int mesh = -1) {
   Vec3d n = (b - a).cross(c - a);
   if (n.norm() <= 0) return;
   n.normalize();
@@ -55,7 +55,7 @@ void addTriangle(WallGuards& guards, Vec3d a, Vec3d b, Vec3d c, const Vec3d& tow
   }
   const Vec3d shift = -depth * n;
   guards.triangles.push_back({(a + shift).cast<Real>(), (b + shift).cast<Real>(), (c + shift).cast<Real>(),
-                              n.cast<Real>(), boundary, face});
+                              n.cast<Real>(), boundary, face, mesh});
 }
 
 void addBoxContainer(WallGuards& guards, const BoundarySpec& spec, double dx, int boundary) {
@@ -108,10 +108,12 @@ void addClosedMesh(WallGuards& guards, const TriangleMesh& mesh, const std::vect
   for (std::size_t k = 0; k < near.size(); k += stride)
     (insideClosedMesh(mesh, initial[near[k]].cast<double>()) ? inside : outside)++;
   const double towardsFluid = inside > outside ? -outward : outward;
+  const int index = int(guards.meshes.size());
+  guards.meshes.push_back({mesh, inside > outside});
   for (const auto& t : mesh.triangles) {
     const Vec3d &a = mesh.vertices[t[0]], &b = mesh.vertices[t[1]], &c = mesh.vertices[t[2]];
     const Vec3d n = (b - a).cross(c - a);
-    addTriangle(guards, a, b, c, towardsFluid * n, kLayerDepth * dx, boundary, -1);
+    addTriangle(guards, a, b, c, towardsFluid * n, kLayerDepth * dx, boundary, -1, index);
   }
 }
 
@@ -240,8 +242,15 @@ std::optional<WallEscape> findWallEscape(const WallGuards& g, const std::vector<
       }
       if (inGrid) {
         const std::size_t cell = (std::size_t(c[2]) * g.cells[1] + c[1]) * g.cells[0] + c[0];
-        for (std::uint32_t s = g.cellStart[cell]; s < g.cellStart[cell + 1]; ++s)
-          if (crosses(g.triangles[g.cellTriangles[s]], x0, x1, crossing)) return long(g.cellTriangles[s]);
+        for (std::uint32_t s = g.cellStart[cell]; s < g.cellStart[cell + 1]; ++s) {
+          const GuardTriangle& t = g.triangles[g.cellTriangles[s]];
+          if (!crosses(t, x0, x1, crossing)) continue;
+          if (t.mesh >= 0) {
+            const GuardMesh& m = g.meshes[t.mesh];
+            if (insideClosedMesh(m.mesh, x1.cast<double>()) == m.fluidInside) continue;  // still on the fluid side
+          }
+          return long(g.cellTriangles[s]);
+        }
       }
     }
     const long base = long(g.triangles.size());

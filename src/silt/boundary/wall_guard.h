@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "silt/boundary/mesh.h"
 #include "silt/core/types.h"
 #include "silt/scene/scene.h"
 
@@ -21,6 +22,15 @@ struct GuardTriangle {
   Vec3 normal;   // unit, towards the fluid
   int boundary;  // index in scene.boundaries
   int face;      // box faces 0..5 = -x +x -y +y -z +z; -1 otherwise
+  int mesh;      // index in WallGuards::meshes for a mesh's triangle; -1 otherwise
+};
+
+// A closed mesh: a crossing of its moved triangles counts only when the
+// particle ends up on the solid side of the mesh itself (parity test), so that
+// thin parts (a bunny's ear thinner than 2d) raise no false alarm.
+struct GuardMesh {
+  TriangleMesh mesh;
+  bool fluidInside;
 };
 
 struct GuardPlane {
@@ -40,6 +50,7 @@ struct WallGuards {
   std::vector<GuardTriangle> triangles;
   std::vector<GuardSphere> spheres;
   std::vector<GuardPlane> planes;
+  std::vector<GuardMesh> meshes;
   std::vector<std::string> wallNames;  // per boundary, for messages: "box container", "mesh bunny.obj", ...
   // A uniform grid over the triangles: cell -> triangle indices.
   Vec3 origin{0, 0, 0};
