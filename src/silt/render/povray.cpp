@@ -51,7 +51,8 @@ void mesh2(std::string& out, const SurfaceMesh& m, bool perVertexTextures) {
 
 }  // namespace
 
-std::string writePovScene(const Camera& camera, const Grains& grains, const Surfaces& surfaces, const Floor& floor) {
+std::string writePovScene(const Camera& camera, const Grains& grains, const Surfaces& surfaces, const Floor& floor,
+                          const std::vector<std::array<std::array<float, 3>, 3>>& obstacles) {
   std::string out = "// silt final render (POV-Ray 3.7)\n#version 3.7;\nglobal_settings { assumed_gamma 1.0 }\n";
   const double aspect = double(camera.width) / camera.height;
   const double horizontal = 2 * std::atan(std::tan(0.5 * camera.fov * kPi / 180) * aspect) * 180 / kPi;
@@ -76,6 +77,19 @@ std::string writePovScene(const Camera& camera, const Grains& grains, const Surf
     out += ", ";
     vec(out, floor.max[0], floor.height, floor.max[1]);
     out += " pigment { checker rgb 0.70 rgb 0.62 scale 0.05 } finish { diffuse 0.8 } }\n";
+  }
+  if (!obstacles.empty()) {
+    out += "mesh {\n";
+    for (const auto& t : obstacles) {
+      out += " triangle { ";
+      vec(out, t[0][0], t[0][1], t[0][2]);
+      out += ", ";
+      vec(out, t[1][0], t[1][1], t[1][2]);
+      out += ", ";
+      vec(out, t[2][0], t[2][1], t[2][2]);
+      out += " }\n";
+    }
+    out += " pigment { rgb <0.80,0.80,0.82> } finish { diffuse 0.8 }\n}\n";
   }
   // Sand colours by saturation level: grains opaque; the surface transparent where dry.
   for (int k = 0; k < kLevels; ++k) {

@@ -90,6 +90,46 @@ Image renderPreview(const Camera& camera, const PreviewScene& scene) {
         b.colour[p] = {grey, grey, grey * 1.02f};
       }
   }
+  // Mesh boundaries: each triangle projected and filled with a depth test (barycentric, depth interpolated
+  // in 1/z), Lambert-lit by its face normal turned towards the camera.
+  for (const auto& tri : scene.triangles) {
+    Vec3d c[3];
+    bool behind = false;
+    for (int k = 0; k < 3; ++k) {
+      c[k] = camera.toCamera(Vec3d(tri[k][0], tri[k][1], tri[k][2]));
+      behind = behind || c[k].z() <= 1e-6;
+    }
+    if (behind) continue;
+    Vec3d normal = (c[1] - c[0]).cross(c[2] - c[0]);
+    if (normal.norm() <= 0) continue;
+    normal.normalize();
+    if (normal.z() > 0) normal = -normal;  // towards the camera
+    const float shade = float(0.38 + 0.62 * std::max(0.0, normal.dot(kLight)));
+    double px[3], py[3];
+    for (int k = 0; k < 3; ++k) {
+      px[k] = 0.5 * w + focal * c[k].x() / c[k].z();
+      py[k] = 0.5 * h - focal * c[k].y() / c[k].z();
+    }
+    const double area = (px[1] - px[0]) * (py[2] - py[0]) - (px[2] - px[0]) * (py[1] - py[0]);
+    if (std::abs(area) < 1e-12) continue;
+    const int x0 = std::max(0, int(std::floor(std::min({px[0], px[1], px[2]})))),
+              x1 = std::min(w - 1, int(std::ceil(std::max({px[0], px[1], px[2]}))));
+    const int y0 = std::max(0, int(std::floor(std::min({py[0], py[1], py[2]})))),
+              y1 = std::min(h - 1, int(std::ceil(std::max({py[0], py[1], py[2]}))));
+    for (int y = y0; y <= y1; ++y)
+      for (int x = x0; x <= x1; ++x) {
+        const double qx = x + 0.5, qy = y + 0.5;
+        const double b0 = ((px[1] - qx) * (py[2] - qy) - (px[2] - qx) * (py[1] - qy)) / area;
+        const double b1 = ((px[2] - qx) * (py[0] - qy) - (px[0] - qx) * (py[2] - qy)) / area;
+        const double b2 = 1 - b0 - b1;
+        if (b0 < 0 || b1 < 0 || b2 < 0) continue;
+        const float depth = float(1.0 / (b0 / c[0].z() + b1 / c[1].z() + b2 / c[2].z()));
+        const std::size_t p = std::size_t(y) * w + x;
+        if (depth >= b.depth[p]) continue;
+        b.depth[p] = depth;
+        b.colour[p] = {0.80f * shade, 0.80f * shade, 0.82f * shade};
+      }
+  }
   // Opaque first: grains and other particles; the order is the input order, so the image is deterministic.
   if (scene.grains)
     for (std::size_t k = 0; k < scene.grains->size(); ++k) {

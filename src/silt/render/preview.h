@@ -19,6 +19,8 @@ struct PreviewScene {
   std::vector<std::array<float, 3>> other;  // particles of other materials (grey)
   float otherRadius = 0.005f;
   Floor floor;
+  // Mesh boundaries (the bunny), drawn opaque light grey.
+  std::vector<std::array<std::array<float, 3>, 3>> triangles;
 };
 
 // The background colour at pixel row y (a vertical gradient), for tests.

@@ -88,6 +88,21 @@ Floor floorOf(const VisualScene& v) {
 VisualScene makeVisualScene(const Scene& scene) {
   VisualScene v;
   v.scene = scene;
+  for (const auto& b : scene.boundaries) {
+    if (b.shape.kind != ShapeSpec::Kind::Mesh || b.shape.meshPath.empty()) continue;
+    try {
+      TriangleMesh mesh = readMesh(b.shape.meshPath);
+      transformMesh(mesh, b.shape.transform);
+      for (const auto& t : mesh.triangles) {
+        std::array<std::array<float, 3>, 3> tri;
+        for (int k = 0; k < 3; ++k)
+          for (int a = 0; a < 3; ++a) tri[k][a] = float(mesh.vertices[t[k]][a]);
+        v.meshTriangles.push_back(tri);
+      }
+    } catch (const std::exception&) {
+      // A mesh gone since the run is left out of the pictures.
+    }
+  }
   for (std::size_t m = 0; m < scene.materials.size(); ++m) {
     v.isSand.push_back(scene.materials[m].type == "sand");
     if (v.waterMaterial < 0 && scene.materials[m].type == "fluid") v.waterMaterial = int(m);
@@ -150,6 +165,7 @@ Image renderPreviewFrame(const VisualScene& v, const Camera& camera, const Frame
   });
   p.otherRadius = float(0.55 * dx);
   p.floor = floorOf(v);
+  p.triangles = v.meshTriangles;
   return renderPreview(camera, p);
 }
 
@@ -202,7 +218,7 @@ int renderRun(const RenderOptions& options) {
       const Surfaces s = buildSurfaces(frame, v.isSand, v.waterMaterial, {dx, o.surfaceVoxel, o.surfaceSmoothing});
       const Grains grains = makeGrains(frame, v.isSand, dx, o.grainsPerParticle);
       const std::string stem = "pov_" + std::to_string(frames[k].first);
-      writeFileAtomically((out / (stem + ".pov")).string(), writePovScene(camera, grains, s, floorOf(v)));
+      writeFileAtomically((out / (stem + ".pov")).string(), writePovScene(camera, grains, s, floorOf(v), v.meshTriangles));
       const std::string error = runPovray(out.string(), stem, camera, true);
       if (!error.empty()) throw std::runtime_error((out / (stem + ".pov")).string() + ": " + error);
       fs::rename(out / (stem + ".png"), out / name);  // complete: povray wrote it before exiting

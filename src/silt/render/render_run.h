@@ -2,6 +2,7 @@
 // `silt render DIR` and `silt surface DIR`, and the preview.png that ends a
 // `silt run`: frames read back from a run folder, turned into pictures and
 // surfaces.
+#include <array>
 #include <string>
 #include <vector>
 
@@ -17,6 +18,7 @@ struct VisualScene {
   Scene scene;
   std::vector<bool> isSand;  // per material
   int waterMaterial = -1;    // the first fluid material
+  std::vector<std::array<std::array<float, 3>, 3>> meshTriangles;  // mesh boundaries, for the pictures
 };
 VisualScene makeVisualScene(const Scene& scene);
 
