@@ -22,6 +22,7 @@
 namespace silt {
 namespace {
 
+// OpenVDB registers its grid types once per process; this is its own global state, not ours.
 void initializeOpenVdb() {
   static std::once_flag once;
   std::call_once(once, [] { openvdb::initialize(); });
