@@ -60,9 +60,6 @@ Extremes measureExtremes(const ParticleStore& particles) {
   throw SimulationError("the simulation blew up: non-finite values");
 }
 
-// Sand on the predicted velocities v* (physics.md sec. 4.4 and 7.1): wall
-// friction and stickiness, the rigid test and frictional stress, then rigid
-// clusters (which thus move with the summed wall forces).
 // After the density stage: a particle compressed past simulation.maxDensityError
 // means the pressure can no longer hold the flow (too small c, too large dt).
 void checkDensity(const World& world) {
@@ -110,6 +107,9 @@ void checkWallEscape(const World& world, Real dt) {
   throw SimulationError(s.str());
 }
 
+// Sand on the predicted velocities v* (physics.md sec. 4.4 and 7.1): wall
+// friction and stickiness, the rigid test and frictional stress, then rigid
+// clusters (which thus move with the summed wall forces).
 void granularStages(World& world, Real dt) {
   ParticleStore& ps = world.particles;
   applyWallFriction(ps, world.boundary, world.boundaryNeighbours, world.kernel, world.materials, dt);
