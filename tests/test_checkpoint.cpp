@@ -22,18 +22,8 @@ int runCommand(const std::string& command) {
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
-std::string readBytes(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-fs::path freshDir(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("silt_checkpoint_" + name);
-  fs::remove_all(dir);
-  return dir;
-}
+using test::freshDir;
+using test::readBytes;
 }  // namespace
 
 // Encoding the state read back from a checkpoint gives the same bytes, and the

@@ -2,6 +2,9 @@
 #include <sys/wait.h>
 
 #include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -16,6 +19,20 @@ inline std::string sourcePath(const std::string& relative) { return std::string(
 // Loads a shipped scene with overrides and builds it, as `silt run` does.
 inline World loadWorld(const std::string& scene, const std::vector<std::string>& overrides = {}) {
   return buildWorld(loadScene(sourcePath(scene), overrides));
+}
+
+inline std::string readBytes(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// An empty scratch folder (not yet created) under the temporary directory.
+inline std::filesystem::path freshDir(const std::string& name) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / ("silt_test_" + name);
+  std::filesystem::remove_all(dir);
+  return dir;
 }
 
 struct CommandResult {

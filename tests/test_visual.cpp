@@ -40,18 +40,8 @@ Frame frameOf(const std::vector<Vec3d>& points, int material, float saturation, 
   return f;
 }
 
-std::string readBytes(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-fs::path freshDir(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("silt_visual_" + name);
-  fs::remove_all(dir);
-  return dir;
-}
+using test::freshDir;
+using test::readBytes;
 
 }  // namespace
 

@@ -16,6 +16,15 @@ std::string formatDuration(double seconds) {
   return text;
 }
 
+namespace {
+// On a terminal the line replaces itself; otherwise each is a line of the log.
+void printProgressLine(const char* line, bool terminal) {
+  if (terminal) std::fprintf(stderr, "\r\033[K%s", line);
+  else std::fprintf(stderr, "%s\n", line);
+  std::fflush(stderr);
+}
+}  // namespace
+
 ProgressReporter::ProgressReporter(bool quiet) : quiet_(quiet), terminal_(isatty(fileno(stderr)) != 0) {}
 
 void ProgressReporter::update(const ProgressSample& s) {
@@ -28,9 +37,7 @@ void ProgressReporter::update(const ProgressSample& s) {
                 "elapsed %s  ETA %s",
                 s.simTime, s.endTime, s.frame, s.frameCount - 1, s.steps, s.dt, s.particles,
                 s.particleStepsPerSecond * 1e-6, formatDuration(s.wallSeconds).c_str(), formatDuration(eta).c_str());
-  if (terminal_) std::fprintf(stderr, "\r\033[K%s", line);
-  else std::fprintf(stderr, "%s\n", line);
-  std::fflush(stderr);
+  printProgressLine(line, terminal_);
   wrote_ = true;
 }
 
@@ -48,9 +55,7 @@ void TaskProgress::update(std::size_t done, double wallSeconds) {
   std::snprintf(line, sizeof line, "%s %zu/%zu  %.2f s each  elapsed %s  ETA %s", what_.c_str(), done, total_,
                 done > 0 ? wallSeconds / double(done) : 0.0, formatDuration(wallSeconds).c_str(),
                 formatDuration(eta).c_str());
-  if (terminal_) std::fprintf(stderr, "\r\033[K%s", line);
-  else std::fprintf(stderr, "%s\n", line);
-  std::fflush(stderr);
+  printProgressLine(line, terminal_);
   wrote_ = true;
 }
 

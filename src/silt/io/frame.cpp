@@ -1,5 +1,7 @@
 #include "silt/io/frame.h"
 
+#include "silt/io/binary.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstring>
@@ -51,15 +53,6 @@ Frame collectFrame(const World& world, int index) {
                   std::move(storedWater), std::move(cohesion)};
   return f;
 }
-
-namespace {
-template <typename T>
-void appendRaw(std::string& out, const T& value) {
-  char bytes[sizeof(T)];
-  std::memcpy(bytes, &value, sizeof(T));  // x86 and ARM are little-endian
-  out.append(bytes, sizeof(T));
-}
-}  // namespace
 
 std::string encodePly(const Frame& f) {
   std::ostringstream header;

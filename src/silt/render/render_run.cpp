@@ -121,20 +121,13 @@ void framingBounds(const VisualScene& v, const Frame& frame, Vec3d& lo, Vec3d& h
     if (b.shape.kind == ShapeSpec::Kind::Box) {
       add(b.shape.min);
       add(b.shape.max);
-    } else if (b.shape.kind == ShapeSpec::Kind::Mesh && !b.shape.meshPath.empty()) {
-      try {
-        TriangleMesh mesh = readMesh(b.shape.meshPath);
-        transformMesh(mesh, b.shape.transform);
-        add(mesh.lowerCorner());
-        add(mesh.upperCorner());
-      } catch (const std::exception&) {
-        // A mesh gone since the run only changes the framing.
-      }
     } else if (b.shape.kind == ShapeSpec::Kind::Sphere) {
       add(b.shape.center.array() - b.shape.radius);
       add(b.shape.center.array() + b.shape.radius);
     }
   }
+  for (const auto& triangle : v.meshTriangles)  // the meshes makeVisualScene read
+    for (const auto& corner : triangle) add(Vec3d(corner[0], corner[1], corner[2]));
   for (const auto& e : v.scene.emitters) {
     if (e.kind == EmitterSpec::Kind::Jet) add(e.center);
     else {

@@ -5,6 +5,7 @@
 #include <cstring>
 #include <sstream>
 
+#include "silt/io/binary.h"
 #include "silt/io/frame_reader.h"
 
 namespace silt {
@@ -23,12 +24,6 @@ float unit(std::uint64_t& state) {  // uniform in [0, 1)
   return float(state >> 40) * (1.0f / float(1 << 24));
 }
 
-template <typename T>
-void append(std::string& out, const T& value) {
-  char bytes[sizeof(T)];
-  std::memcpy(bytes, &value, sizeof(T));
-  out.append(bytes, sizeof(T));
-}
 
 }  // namespace
 
@@ -86,11 +81,11 @@ std::string encodeGrainsPly(const Grains& g) {
   std::string out = header.str();
   out.reserve(out.size() + 27 * g.size());
   for (std::size_t k = 0; k < g.size(); ++k) {
-    for (float x : g.position[k]) append(out, x);
-    append(out, g.radius[k]);
-    append(out, g.radius[k]);
-    append(out, g.saturation[k]);
-    for (std::uint8_t c : g.colour[k]) append(out, c);
+    for (float x : g.position[k]) appendRaw(out, x);
+    appendRaw(out, g.radius[k]);
+    appendRaw(out, g.radius[k]);
+    appendRaw(out, g.saturation[k]);
+    for (std::uint8_t c : g.colour[k]) appendRaw(out, c);
   }
   return out;
 }

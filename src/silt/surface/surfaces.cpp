@@ -16,6 +16,7 @@
 
 #include "silt/core/kernel.h"
 #include "silt/core/neighbour_grid.h"
+#include "silt/io/binary.h"
 #include "silt/io/frame_reader.h"
 #include "silt/surface/grains.h"
 
@@ -125,12 +126,6 @@ void sampleSaturation(SurfaceMesh& mesh, const std::vector<Vec3>& sand, const st
   }
 }
 
-template <typename T>
-void append(std::string& out, const T& value) {
-  char bytes[sizeof(T)];
-  std::memcpy(bytes, &value, sizeof(T));
-  out.append(bytes, sizeof(T));
-}
 
 }  // namespace
 
@@ -200,16 +195,16 @@ std::string encodeMeshPly(const SurfaceMesh& m) {
          << "element face " << m.triangles.size() << "\nproperty list uchar uint vertex_indices\nend_header\n";
   std::string out = header.str();
   for (std::size_t v = 0; v < m.vertices.size(); ++v) {
-    for (float x : m.vertices[v]) append(out, x);
+    for (float x : m.vertices[v]) appendRaw(out, x);
     if (withSaturation) {
-      append(out, m.saturation[v]);
+      appendRaw(out, m.saturation[v]);
       const std::array<float, 3> c = sandColour(m.saturation[v]);
-      for (float x : c) append(out, std::uint8_t(255 * x + 0.5f));
+      for (float x : c) appendRaw(out, std::uint8_t(255 * x + 0.5f));
     }
   }
   for (const auto& t : m.triangles) {
-    append(out, std::uint8_t(3));
-    for (std::uint32_t i : t) append(out, i);
+    appendRaw(out, std::uint8_t(3));
+    for (std::uint32_t i : t) appendRaw(out, i);
   }
   return out;
 }
