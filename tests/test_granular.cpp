@@ -74,33 +74,87 @@ TEST(RigidClusters, ProjectionConservesMomentumAndIsRigid) {
       EXPECT_NEAR((ps.velocity[i] - ps.velocity[j]).dot(ps.position[i] - ps.position[j]), 0, 1e-5);
 }
 
-// Dry granular column collapse, planar, aspect ratio a = H0/L0 = 2 (below
-// Lube et al. 2005's regime change at 2.3): runout (L - L0)/L0 = 1.2 a within
-// 15 %, the pile comes to rest, and the same column of water does not.
+namespace {
+// The front of a deposit as Lube et al. measure it: the end of the continuous
+// layer, not the furthest stray grain. Columns of width dx along the flow are
+// walked from the back wall until one holds less than half a monolayer
+// (half the particles across the channel).
+double depositFront(const World& w, double channelWidth) {
+  const double dx = w.params.spacing;
+  std::vector<int> count;
+  for (std::size_t i = 0; i < w.particles.size(); ++i) {
+    const double x = w.particles.position[i][0];
+    if (x < 0) continue;
+    const std::size_t k = std::size_t(x / dx);
+    if (k >= count.size()) count.resize(k + 1, 0);
+    ++count[k];
+  }
+  const double halfLayer = 0.5 * channelWidth / dx;
+  std::size_t k = 0;
+  while (k < count.size() && count[k] >= halfLayer) ++k;
+  return double(k) * dx;
+}
+}  // namespace
+
+// Dry granular column collapse, planar (scenes/sand_column.json: L0 = 5 cm,
+// a 3 cm slice of a wide channel, its side walls slip): runout (L - L0)/L0
+// against Lube et al. 2005, 1.2 a below the regime change at a = 2.3 (a = 2)
+// and 1.9 a^(2/3) above it (a = 4), within 15 % (the spread of the
+// experiments over materials and of continuum models, validation.md sec. 2).
+// The piles come to rest; the same column of water does not.
 TEST(Validation, DrySandColumnRunoutFollowsLube2005) {
-  auto runColumn = [](const std::string& material) {
-    World w = test::loadWorld("scenes/sand_column.json", {"materials.sand=" + material});
-    advanceTo(w, 1.5);
-    double front = 0, kinetic = 0;
-    for (std::size_t i = 0; i < w.particles.size(); ++i) {
-      front = std::max(front, double(w.particles.position[i][0]));
-      kinetic += 0.5 * w.particles.mass[i] * w.particles.velocity[i].squaredNorm();
-    }
-    return std::make_tuple(front + 0.5 * w.params.spacing, kinetic, w.ledger.removedCount[0]);
+  const double L0 = 0.05, width = 0.03;
+  struct Result {
+    double runout, kinetic;
+    std::uint64_t removed;
   };
-  const double L0 = 0.05, a = 2;
-  const auto [sandFront, sandKinetic, sandRemoved] = runColumn(R"({"type":"sand","density":1600,"frictionAngle":33})");
-  const double runout = (sandFront - L0) / L0;
-  RecordProperty("runout", std::to_string(runout));
-  EXPECT_NEAR(runout, 1.2 * a, 0.15 * 1.2 * a);
-  // Potential energy released is ~ m g H0 / 4 = 1.2 kg * 9.81 * 0.025 = 0.3 J; at rest it is 1e-5 of that.
-  EXPECT_LT(sandKinetic, 3e-5);
-  EXPECT_EQ(sandRemoved, 0u);
-  // Water splashes over the far wall's top; what leaves is booked, not lost.
-  const auto [waterFront, waterKinetic, waterRemoved] = runColumn(R"({"type":"fluid","density":1000})");
+  auto runColumn = [&](double height, const std::string& material, double endTime) {
+    World w = test::loadWorld("scenes/sand_column.json",
+                              {"materials.sand=" + material, "bodies.0.box.max=[0.05," + std::to_string(height) + ",0.03]",
+                               "boundaries.0.box.max=[0.4,0.26,0.03]", "domain.max=[0.42,0.28,0.05]"});
+    advanceTo(w, endTime);
+    double kinetic = 0;
+    for (std::size_t i = 0; i < w.particles.size(); ++i)
+      kinetic += 0.5 * w.particles.mass[i] * w.particles.velocity[i].squaredNorm();
+    return Result{(depositFront(w, width) - L0) / L0, kinetic, w.ledger.removedCount[0]};
+  };
+  const std::string sand = R"({"type":"sand","density":1600,"frictionAngle":33})";
+  const Result low = runColumn(0.1, sand, 1.5), high = runColumn(0.2, sand, 2.0);
+  RecordProperty("runoutA2", std::to_string(low.runout));
+  RecordProperty("runoutA4", std::to_string(high.runout));
+  EXPECT_NEAR(low.runout, 1.2 * 2, 0.15 * 1.2 * 2) << "a = 2";
+  const double lubeA4 = 1.9 * std::pow(4.0, 2.0 / 3.0);
+  EXPECT_NEAR(high.runout, lubeA4, 0.15 * lubeA4) << "a = 4";
+  // Potential energy released is ~ m g H0 / 4 = 1.2 kg * 9.81 * 0.025 = 0.3 J (a = 2); at rest 1e-4 of it.
+  EXPECT_LT(low.kinetic, 3e-5);
+  EXPECT_LT(high.kinetic, 6e-5);
+  EXPECT_EQ(low.removed, 0u);
+  EXPECT_EQ(high.removed, 0u);
+  // Water spreads to the far wall (0.4 m); what splashes over it is booked, not lost.
+  World water = test::loadWorld("scenes/sand_column.json", {R"(materials.sand={"type":"fluid","density":1000})"});
+  advanceTo(water, 1.5);
+  double waterFront = 0;
+  for (std::size_t i = 0; i < water.particles.size(); ++i)
+    waterFront = std::max(waterFront, double(water.particles.position[i][0]));
   EXPECT_GT(waterFront, 0.35) << "water must spread to the far wall (0.4 m)";
-  (void)waterKinetic;
-  (void)waterRemoved;
+}
+
+// A settled dry pile does not creep: between t = 3 s and 4 s, long after the
+// collapse of the a = 2 column has ended (kinetic energy < 1e-5 J by 1 s), no
+// particle moves faster than 1 mm/s on average.
+// DISABLED: it fails today. The top one to three layers creep at 2-5 mm/s
+// (docs/model.md, "Known gaps"). Run it with --gtest_also_run_disabled_tests.
+TEST(Validation, DISABLED_SettledPileDoesNotCreep) {
+  World w = test::loadWorld("scenes/sand_column.json");
+  advanceTo(w, 3.0);
+  std::vector<Vec3d> before(w.particles.size());
+  for (std::size_t i = 0; i < w.particles.size(); ++i) before[w.particles.id[i]] = w.particles.position[i].cast<double>();
+  advanceTo(w, 4.0);
+  double fastest = 0;
+  for (std::size_t i = 0; i < w.particles.size(); ++i)
+    fastest = std::max(fastest, (w.particles.position[i].cast<double>() - before[w.particles.id[i]]).norm());
+  RecordProperty("fastestMillimetresPerSecond", std::to_string(1000 * fastest));
+  EXPECT_LT(fastest, 1e-3);
 }
 
 // The column of scenes/sand_column.json (H = 10 cm, L0 = 5 cm) at the ideal
@@ -148,11 +202,9 @@ TEST(Validation, MoistColumnStandsDryCollapsesSaturatedSlumps) {
 // 3 cm) and keeps its shape: over 0.5 s no distance between two of its
 // particles changes by more than 1 % of the block's size (a rigid motion,
 // rotation included, keeps every distance).
-// DISABLED: it fails today. The block stops after 2.6 cm but its bottom layer
-// sinks 2.7 mm (half a spacing) into the floor and it splits into two
-// clusters; distances change by up to 7 mm (19 %). Run it with
-// --gtest_also_run_disabled_tests; see docs/validation.md.
-TEST(Validation, DISABLED_RigidBlockSlidesAndKeepsItsShape) {
+// The scene sets c = 25 m/s so that the front edge, which carries the
+// friction torque, compresses by less than 1 % (docs/model.md, "Static sand").
+TEST(Validation, RigidBlockSlidesAndKeepsItsShape) {
   World w = test::loadWorld("tests/data/sliding_block.json");
   const std::size_t n = w.particles.size();
   auto byId = [&]() {

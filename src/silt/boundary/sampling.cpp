@@ -26,12 +26,14 @@ int divisions(double length, double spacing) { return std::max(1, int(std::ceil(
 }  // namespace
 
 VolumeSamples sampleBoxContainer(const Vec3d& lo, const Vec3d& hi, double spacing,
-                                 const std::vector<std::string>& openFaces) {
+                                 const std::vector<std::string>& openFaces,
+                                 const std::vector<std::string>& slipFaces) {
   constexpr int kLayers = 2;  // h_s = 2 dx: a particle at dx/2 from a face reaches 1.5 dx past it
-  auto isOpen = [&](int axis, int side) {
+  auto named = [](const std::vector<std::string>& faces, int axis, int side) {
     const std::string name = std::string(side ? "+" : "-") + char('x' + axis);
-    return std::find(openFaces.begin(), openFaces.end(), name) != openFaces.end();
+    return std::find(faces.begin(), faces.end(), name) != faces.end();
   };
+  auto isOpen = [&](int axis, int side) { return named(openFaces, axis, side); };
   // Per axis: cell centres and widths, inside [lo, hi] and in the layers beyond.
   std::vector<double> centre[3], width[3];
   std::vector<int> region[3];  // -1 below lo, 0 inside, +1 above hi
@@ -58,8 +60,12 @@ VolumeSamples sampleBoxContainer(const Vec3d& lo, const Vec3d& hi, double spacin
         for (int a = 0; a < 3; ++a)
           if (r[a] != 0 && isOpen(a, r[a] > 0)) open = true;
         if (open) continue;
+        bool slip = true;
+        for (int a = 0; a < 3; ++a)
+          if (r[a] != 0 && !named(slipFaces, a, r[a] > 0)) slip = false;
         out.points.emplace_back(centre[0][i], centre[1][j], centre[2][k]);
         out.volumes.push_back(width[0][i] * width[1][j] * width[2][k]);
+        out.slip.push_back(slip ? 1 : 0);
       }
   return out;
 }

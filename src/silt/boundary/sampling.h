@@ -12,14 +12,18 @@ namespace silt {
 struct VolumeSamples {
   std::vector<Vec3d> points;
   std::vector<double> volumes;
+  std::vector<char> slip;  // 1: a sample of a frictionless face (empty: none)
 };
 
 // A box container's walls as the continuation of the fluid lattice: two
 // layers of samples outside each closed face (edges and corners included),
 // each with its exact cell volume. Fluid at rest against them sees the same
-// density as in its interior (docs/model.md, "Boundaries").
+// density as in its interior (docs/model.md, "Boundaries"). A sample is
+// marked slip when every face it lies beyond is in slipFaces (so the floor's
+// edge under a slip side wall keeps its friction).
 VolumeSamples sampleBoxContainer(const Vec3d& lo, const Vec3d& hi, double spacing,
-                                 const std::vector<std::string>& openFaces);
+                                 const std::vector<std::string>& openFaces,
+                                 const std::vector<std::string>& slipFaces = {});
 
 // The faces of an axis-aligned box, except those named in openFaces
 // ("-x", "+x", "-y", "+y", "-z", "+z").

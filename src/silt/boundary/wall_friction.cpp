@@ -1,12 +1,14 @@
 #include "silt/boundary/wall_friction.h"
 
 #include <cmath>
+#include <limits>
 
 namespace silt {
 
 void applyWallFriction(ParticleStore& particles, const BoundaryParticles& boundary,
                        const NeighbourLists& boundaryNeighbours, const CubicSplineKernel& kernel,
-                       const std::vector<MaterialParams>& materials, Real dt) {
+                       const std::vector<MaterialParams>& materials, Real contactDistance, Real dt) {
+  const Real contact2 = contactDistance * contactDistance;
   const std::size_t n = particles.size();
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < n; ++i) {
@@ -15,11 +17,12 @@ void applyWallFriction(ParticleStore& particles, const BoundaryParticles& bounda
     const Vec3 xi = particles.position[i];
     const Real rho = particles.density[i], rho0 = particleRestDensity(mi, particles.mass[i]);
     Vec3 away = Vec3::Zero(), wallAcceleration = Vec3::Zero();
-    Real frictionSum = 0, weightSum = 0;
+    Real frictionSum = 0, weightSum = 0, nearest2 = std::numeric_limits<Real>::max();
     for (std::uint32_t k = boundaryNeighbours.begin(i); k < boundaryNeighbours.end(i); ++k) {
       const std::uint32_t b = boundaryNeighbours.index[k];
       const Vec3 xib = xi - boundary.position[b];
-      const Real r = xib.norm();
+      const Real r2 = xib.squaredNorm(), r = std::sqrt(r2);
+      nearest2 = std::min(nearest2, r2);
       const Vec3 gradW = kernel.gradient(xib, r);
       away -= boundary.volume[b] * gradW;
       wallAcceleration -= rho0 * boundary.volume[b] *
@@ -33,10 +36,13 @@ void applyWallFriction(ParticleStore& particles, const BoundaryParticles& bounda
     const Vec3 normal = away / awayNorm;
     const Real normalAcceleration = std::max(Real(0), wallAcceleration.dot(normal));
     Vec3& v = particles.velocity[i];
-    const Vec3 tangential = v - v.dot(normal) * normal;
+    const Real normalSpeed = v.dot(normal);
+    const Real stopped = (normalSpeed < 0 && nearest2 < contact2) ? -normalSpeed : Real(0);  // inelastic contact
+    const Vec3 tangential = v - normalSpeed * normal;
+    v = tangential + (normalSpeed + stopped) * normal;
     const Real speed = tangential.norm();
     if (speed <= 0) continue;
-    const Real loss = std::min(speed, (frictionSum / weightSum) * dt * normalAcceleration);
+    const Real loss = std::min(speed, (frictionSum / weightSum) * (dt * normalAcceleration + stopped));
     v -= (loss / speed) * tangential;
   }
 }

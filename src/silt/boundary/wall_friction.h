@@ -10,9 +10,16 @@ namespace silt {
 // Coulomb friction of sand against walls (ZB05 sec. 6; physics.md sec. 4.3):
 // the tangential velocity loses min(|v_t|, mu_b dt a_n), with a_n the normal
 // part of the wall's pressure acceleration and n = -sum_b V_b grad W_ib / |.|.
+//
+// The contact is inelastic: a sand particle closer to a wall sample than
+// contactDistance (the spacing, where a resting lattice layer sits) loses the
+// velocity with which it approaches the wall, and that normal impulse adds
+// mu_b |dv_n| to the tangential loss (Coulomb friction on an impulse). Dense
+// granular matter does not bounce (restitution ~ 0); without this a grain
+// alone on the floor bounces on the wall pressure forever.
 // Gathers per particle; fluid particles are untouched.
 void applyWallFriction(ParticleStore& particles, const BoundaryParticles& boundary,
                        const NeighbourLists& boundaryNeighbours, const CubicSplineKernel& kernel,
-                       const std::vector<MaterialParams>& materials, Real dt);
+                       const std::vector<MaterialParams>& materials, Real contactDistance, Real dt);
 
 }  // namespace silt

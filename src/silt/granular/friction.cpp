@@ -1,5 +1,6 @@
 #include "silt/granular/friction.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace silt {
@@ -47,17 +48,27 @@ void applyGranularFriction(ParticleStore& particles, const NeighbourLists& neigh
     particles.rigid[i] = 0;
     if (!mi.isSand) continue;
     Mat3 velocityGradient = Mat3::Zero();  // sum_j V_j (v_j - v_i) (x) grad_i W_ij
+    Real pressureSum = 0, volumeSum = 0;     // Shepard interpolation of p over the sand, self included
     for (std::uint32_t k = neighbours.begin(i); k < neighbours.end(i); ++k) {
       const std::uint32_t j = neighbours.index[k];
-      if (j == i || !materials[mat[j]].isSand) continue;
+      if (!materials[mat[j]].isSand) continue;
       const Vec3 xij = x[i] - x[j];
-      velocityGradient += (m[j] / rho[j]) * (v[j] - v[i]) * kernel.gradient(xij, xij.norm()).transpose();
+      const Real r = xij.norm();
+      const Real weight = (m[j] / rho[j]) * kernel.value(r);
+      pressureSum += weight * particles.pressure[j];
+      volumeSum += weight;
+      if (j == i) continue;
+      velocityGradient += (m[j] / rho[j]) * (v[j] - v[i]) * kernel.gradient(xij, r).transpose();
     }
     const Mat3 strainRate = Real(0.5) * (velocityGradient + velocityGradient.transpose());
     scratch.rigidStress[i] = (rho[i] * spacing * spacing / dt) * strainRate;
     const Real mu = particles.frictionCoefficient[i], c = particles.cohesion[i];  // from S (porous/saturation_laws.h)
-    if (isRigid(strainRate, rho[i], particles.pressure[i], mu, c, spacing, dt)) {
+    // The yield test's mean stress: the interpolated pressure field where it
+    // exceeds the particle's own (docs/model.md, "Static sand").
+    const Real meanStress = std::max(particles.pressure[i], pressureSum / volumeSum);
+    if (isRigid(strainRate, rho[i], meanStress, mu, c, spacing, dt)) {
       particles.rigid[i] = 1;
+      scratch.stress[i] = scratch.rigidStress[i];  // within the yield surface: what a static particle carries
     } else {
       scratch.stress[i] = frictionalStress(strainRate, particles.pressure[i], mu, c);
     }

@@ -27,7 +27,7 @@ bool isRigid(const Mat3& strainRate, Real density, Real pressure, Real frictionC
              Real spacing, Real dt);
 
 struct GranularScratch {
-  std::vector<Mat3> stress;       // sigma_f per particle (zero for rigid and for fluid)
+  std::vector<Mat3> stress;       // sigma_f of flowing sand, sigma_r of rigid sand, zero for fluid
   std::vector<Mat3> rigidStress;  // sigma_r per sand particle, the stress that cancels D in one step
   std::vector<Vec3> velocityChange;
 };
@@ -36,6 +36,13 @@ struct GranularScratch {
 // neighbours, difference form, physics.md sec. 1.2), rigid test (writes
 // particles.rigid), and the frictional force on flowing sand added to the
 // velocity: v** = v* + dt sum_j m_j (sigma_i/rho_i^2 + sigma_j/rho_j^2) grad W_ij.
+//
+// Two choices beyond ZB05/LD09 (docs/model.md, "Static sand"):
+// - the rigid test's mean stress is max(p_i, Shepard-interpolated p of the
+//   sand around i): p_i alone is acoustic noise in a resting block and zero
+//   at a free surface, so static regions broke up where they were loaded;
+// - a rigid neighbour j enters the sum with sigma_r,j (a stress within the
+//   yield surface), not zero, so flowing sand feels the static sand it rests on.
 void applyGranularFriction(ParticleStore& particles, const NeighbourLists& neighbours, const CubicSplineKernel& kernel,
                            const std::vector<MaterialParams>& materials, Real spacing, Real dt, GranularScratch& scratch);
 

@@ -91,7 +91,10 @@ OrderedJson sceneToJson(const Scene& scene) {
   for (const auto& b : scene.boundaries) {
     OrderedJson o;
     writeShape(o, b.shape);
-    if (b.shape.kind == ShapeSpec::Kind::Box) o["open"] = b.openFaces;
+    if (b.shape.kind == ShapeSpec::Kind::Box) {
+      o["open"] = b.openFaces;
+      o["slipFaces"] = b.slipFaces;
+    }
     o["friction"] = b.friction;
     o["sandFriction"] = b.sandFriction;
     o["stickiness"] = b.stickiness;

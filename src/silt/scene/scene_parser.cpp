@@ -347,20 +347,24 @@ Scene parseScene(const OrderedJson& document, const std::string& file) {
       ObjectReader b(list[k], "boundaries[" + std::to_string(k) + "]", file);
       BoundarySpec bs;
       bs.shape = readShape(b, true);
-      if (b.has("open")) {
+      // "open" and "slipFaces": a box face name or an array of them.
+      auto readFaces = [&](const char* key, std::vector<std::string>& out) {
+        if (!b.has(key)) return;
         if (bs.shape.kind != ShapeSpec::Kind::Box)
-          fail(file, b.pathOf("open"), describe(b.raw("open")), "\"open\" only on a box boundary");
+          fail(file, b.pathOf(key), describe(b.raw(key)), std::string("\"") + key + "\" only on a box boundary");
         const std::vector<std::string> faces{"none", "top", "bottom", "-x", "+x", "-y", "+y", "-z", "+z"};
-        const OrderedJson& open = b.raw("open");
+        const OrderedJson& value = b.raw(key);
         std::vector<OrderedJson> items;
-        if (open.is_array()) items.assign(open.begin(), open.end()); else items.push_back(open);
+        if (value.is_array()) items.assign(value.begin(), value.end()); else items.push_back(value);
         for (std::size_t f = 0; f < items.size(); ++f) {
-          std::string face = b.checkedString(items[f], b.pathOf("open"), faces);
+          std::string face = b.checkedString(items[f], b.pathOf(key), faces);
           if (face == "top") face = "+y";
           if (face == "bottom") face = "-y";
-          if (face != "none") bs.openFaces.push_back(face);
+          if (face != "none") out.push_back(face);
         }
-      }
+      };
+      readFaces("open", bs.openFaces);
+      readFaces("slipFaces", bs.slipFaces);
       bs.friction = b.number("friction", bs.friction, 0, 100, "in [0, 100]");
       bs.sandFriction = b.number("sandFriction", bs.sandFriction, 0, 10, "in [0, 10] (Coulomb coefficient)");
       bs.stickiness = b.number("stickiness", bs.stickiness, 0, 1e4, "in [0, 1e4] (m/s^2, the peak pull on damp sand)");

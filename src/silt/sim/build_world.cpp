@@ -37,7 +37,7 @@ VolumeSamples sampleBoundary(const BoundarySpec& spec, const Scene& scene, doubl
     return s;
   };
   switch (shape.kind) {
-    case ShapeSpec::Kind::Box: return sampleBoxContainer(shape.min, shape.max, dx, spec.openFaces);
+    case ShapeSpec::Kind::Box: return sampleBoxContainer(shape.min, shape.max, dx, spec.openFaces, spec.slipFaces);
     case ShapeSpec::Kind::Sphere: return surface(sampleSphereSurface(shape.center, shape.radius, dx));
     case ShapeSpec::Kind::Plane:
       return surface(samplePlane(shape.point, shape.normal, scene.domainMin, scene.domainMax, dx));
@@ -197,9 +197,10 @@ World buildWorld(const Scene& sceneIn) {
     for (std::size_t k = 0; k < samples.points.size(); ++k) {
       world.boundary.position.push_back(samples.points[k].cast<Real>());
       world.boundary.volume.push_back(Real(samples.volumes[k]));
-      world.boundary.friction.push_back(Real(b.friction));
-      world.boundary.sandFriction.push_back(Real(b.sandFriction));
-      world.boundary.stickiness.push_back(Real(b.stickiness));
+      const bool slip = !samples.slip.empty() && samples.slip[k];
+      world.boundary.friction.push_back(slip ? Real(0) : Real(b.friction));
+      world.boundary.sandFriction.push_back(slip ? Real(0) : Real(b.sandFriction));
+      world.boundary.stickiness.push_back(slip ? Real(0) : Real(b.stickiness));
       world.hasStickyWalls = world.hasStickyWalls || b.stickiness > 0;
     }
   }

@@ -107,17 +107,20 @@ void checkWallEscape(const World& world, Real dt) {
   throw SimulationError(s.str());
 }
 
-// Sand on the predicted velocities v* (physics.md sec. 4.4 and 7.1): wall
-// friction and stickiness, the rigid test and frictional stress, then rigid
-// clusters (which thus move with the summed wall forces).
+// Sand on the predicted velocities v* (physics.md sec. 4.4 and 7.1): the
+// rigid test and frictional stress, then wall friction and stickiness, then
+// rigid clusters (which thus move with the summed wall forces). The rigid test
+// comes first so that the wall's braking of a block's bottom layer does not
+// read as shear and break a sliding block apart.
 void granularStages(World& world, Real dt) {
   ParticleStore& ps = world.particles;
-  applyWallFriction(ps, world.boundary, world.boundaryNeighbours, world.kernel, world.materials, dt);
+  applyGranularFriction(ps, world.fluidNeighbours, world.kernel, world.materials, world.params.spacing, dt,
+                        world.granular);
+  applyWallFriction(ps, world.boundary, world.boundaryNeighbours, world.kernel, world.materials,
+                    world.params.spacing, dt);
   if (world.hasStickyWalls)
     applyStickiness(ps, world.boundary, world.boundaryNeighbours, world.kernel, world.materials,
                     world.params.supportRadius, dt);
-  applyGranularFriction(ps, world.fluidNeighbours, world.kernel, world.materials, world.params.spacing, dt,
-                        world.granular);
   world.clusterCount = findRigidClusters(ps, world.fluidNeighbours, world.materials, world.clusters);
   projectRigidClusters(ps, world.clusterCount, Real(0.5) * world.params.spacing);
 }
