@@ -97,6 +97,25 @@ TEST(ShippedScenes, EveryOneBuildsAndSteps) {
   EXPECT_GE(count, 10);
 }
 
+// The late-state benchmark scenes (bench/scenes/README.md) build and step too,
+// and hold both phases.
+TEST(ShippedScenes, EveryBenchSceneBuildsAndSteps) {
+  int count = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(test::sourcePath("bench/scenes"))) {
+    if (entry.path().extension() != ".json") continue;
+    const std::string name = entry.path().filename().string();
+    SCOPED_TRACE(name);
+    World w = test::loadWorld("bench/scenes/" + name, {"simulation.particleSpacing=0.01"});
+    bool water = false, sand = false;
+    for (std::size_t i = 0; i < w.particles.size(); ++i)
+      (w.materials[w.particles.material[i]].isSand ? sand : water) = true;
+    EXPECT_TRUE(water && sand);
+    EXPECT_NO_THROW(advanceTo(w, 0.01));
+    ++count;
+  }
+  EXPECT_EQ(count, 3);
+}
+
 // A sound speed far too low lets the water compress by half: the run stops in
 // the density stage with exit code 3, naming the particle and the limit, and
 // the frames written before it stay.
