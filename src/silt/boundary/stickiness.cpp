@@ -8,7 +8,9 @@ void applyStickiness(ParticleStore& particles, const BoundaryParticles& boundary
                      const NeighbourLists& boundaryNeighbours, const CubicSplineKernel& kernel,
                      const std::vector<MaterialParams>& materials, Real stickDistance, Real dt) {
   const std::size_t n = particles.size();
-#pragma omp parallel for schedule(static)
+  // Dynamic: only sand (or the interface) works here, and the Morton order groups it,
+  // so equal index ranges would be unequal work. Each iteration writes only its own particle.
+#pragma omp parallel for schedule(dynamic, 256)
   for (std::size_t i = 0; i < n; ++i) {
     const MaterialParams& mi = materials[particles.material[i]];
     if (!mi.isSand || mi.law.cohesionWet <= 0) continue;

@@ -10,7 +10,9 @@ void applyWallFriction(ParticleStore& particles, const BoundaryParticles& bounda
                        const std::vector<MaterialParams>& materials, Real contactDistance, Real dt) {
   const Real contact2 = contactDistance * contactDistance;
   const std::size_t n = particles.size();
-#pragma omp parallel for schedule(static)
+  // Dynamic: only sand (or the interface) works here, and the Morton order groups it,
+  // so equal index ranges would be unequal work. Each iteration writes only its own particle.
+#pragma omp parallel for schedule(dynamic, 256)
   for (std::size_t i = 0; i < n; ++i) {
     const MaterialParams& mi = materials[particles.material[i]];
     if (!mi.isSand || boundaryNeighbours.begin(i) == boundaryNeighbours.end(i)) continue;

@@ -40,7 +40,9 @@ void applyGranularFriction(ParticleStore& particles, const NeighbourLists& neigh
   const MaterialIndex* mat = particles.material.data();
 
   // Pass 1: strain rate, rigid test, frictional stress (gather).
-#pragma omp parallel for schedule(static)
+  // Dynamic: only sand (or the interface) works here, and the Morton order groups it,
+  // so equal index ranges would be unequal work. Each iteration writes only its own particle.
+#pragma omp parallel for schedule(dynamic, 256)
   for (std::size_t i = 0; i < n; ++i) {
     const MaterialParams& mi = materials[mat[i]];
     scratch.stress[i].setZero();
@@ -72,22 +74,26 @@ void applyGranularFriction(ParticleStore& particles, const NeighbourLists& neigh
     } else {
       scratch.stress[i] = frictionalStress(strainRate, particles.pressure[i], mu, c);
     }
+    // Kept as sigma / rho^2, the form the divergence of pass 2 uses per pair.
+    const Real invRho2 = Real(1) / (rho[i] * rho[i]);
+    scratch.stress[i] *= invRho2;
+    scratch.rigidStress[i] *= invRho2;
   }
   // Pass 2: the divergence of the frictional stress on flowing sand (symmetric form, physics.md sec. 1.2).
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(dynamic, 256)
   for (std::size_t i = 0; i < n; ++i) {
     Vec3 acceleration = Vec3::Zero();
     if (materials[mat[i]].isSand && !particles.rigid[i]) {
-      const Mat3 termI = scratch.stress[i] / (rho[i] * rho[i]);
-      const Mat3 rigidTermI = scratch.rigidStress[i] / (rho[i] * rho[i]);
+      const Mat3& termI = scratch.stress[i];
+      const Mat3& rigidTermI = scratch.rigidStress[i];
       Vec3 rigidAcceleration = Vec3::Zero();
       for (std::uint32_t k = neighbours.begin(i); k < neighbours.end(i); ++k) {
         const std::uint32_t j = neighbours.index[k];
         if (j == i || !materials[mat[j]].isSand) continue;
         const Vec3 xij = x[i] - x[j];
         const Vec3 gradW = kernel.gradient(xij, xij.norm());
-        acceleration += m[j] * (termI + scratch.stress[j] / (rho[j] * rho[j])) * gradW;
-        rigidAcceleration += m[j] * (rigidTermI + scratch.rigidStress[j] / (rho[j] * rho[j])) * gradW;
+        acceleration += m[j] * (termI + scratch.stress[j]) * gradW;
+        rigidAcceleration += m[j] * (rigidTermI + scratch.rigidStress[j]) * gradW;
       }
       // Friction may slow the deformation but not reverse it: at most the
       // acceleration of sigma_r, which cancels it in one step (physics.md sec. 4.4).

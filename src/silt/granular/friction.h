@@ -27,8 +27,8 @@ bool isRigid(const Mat3& strainRate, Real density, Real pressure, Real frictionC
              Real spacing, Real dt);
 
 struct GranularScratch {
-  std::vector<Mat3> stress;       // sigma_f of flowing sand, sigma_r of rigid sand, zero for fluid
-  std::vector<Mat3> rigidStress;  // sigma_r per sand particle, the stress that cancels D in one step
+  std::vector<Mat3> stress;       // sigma_f of flowing sand, sigma_r of rigid sand, zero for fluid; over rho^2
+  std::vector<Mat3> rigidStress;  // sigma_r / rho^2 per sand particle (sigma_r cancels D in one step)
   std::vector<Vec3> velocityChange;
 };
 

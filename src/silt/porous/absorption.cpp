@@ -32,20 +32,37 @@ std::size_t absorbWater(ParticleStore& particles, const NeighbourLists& neighbou
            double(particles.mass[a]);
   };
   auto isSand = [&](std::uint32_t j) { return materials[mat[j]].isSand; };
+  // Only particles at the water-sand interface take part; the neighbour lists
+  // are symmetric, so a particle without a neighbour of the other phase has
+  // nothing to give or take, and passes 1-4 skip it.
+  scratch.interface.resize(n);
+  // Dynamic: only sand (or the interface) works here, and the Morton order groups it,
+  // so equal index ranges would be unequal work. Each iteration writes only its own particle.
+#pragma omp parallel for schedule(dynamic, 256)
+  for (std::size_t i = 0; i < n; ++i) {
+    char touches = 0;
+    const bool sand = isSand(std::uint32_t(i)), fluid = mat[i] == water;
+    if (sand || fluid)
+      for (std::uint32_t k = neighbours.begin(i); k < neighbours.end(i) && !touches; ++k) {
+        const std::uint32_t j = neighbours.index[k];
+        touches = sand ? mat[j] == water : isSand(j);
+      }
+    scratch.interface[i] = touches;
+  }
 
   // Pass 1, per water particle: it cannot give more than it has.
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(dynamic, 256)
   for (std::size_t a = 0; a < n; ++a) {
-    if (mat[a] != water) continue;
+    if (!scratch.interface[a] || mat[a] != water) continue;
     double sum = 0;
     for (std::uint32_t k = neighbours.begin(a); k < neighbours.end(a); ++k)
       if (const std::uint32_t i = neighbours.index[k]; isSand(i)) sum += request(a, i);
     scratch.fluidLimit[a] = sum > particles.mass[a] ? particles.mass[a] / sum : 1.0;
   }
   // Pass 2, per sand particle: it cannot take more than its pores hold.
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(dynamic, 256)
   for (std::size_t i = 0; i < n; ++i) {
-    if (!materials[mat[i]].isSand) continue;
+    if (!scratch.interface[i] || !materials[mat[i]].isSand) continue;
     double sum = 0;
     for (std::uint32_t k = neighbours.begin(i); k < neighbours.end(i); ++k)
       if (const std::uint32_t a = neighbours.index[k]; mat[a] == water) sum += scratch.fluidLimit[a] * request(a, i);
@@ -56,9 +73,9 @@ std::size_t absorbWater(ParticleStore& particles, const NeighbourLists& neighbou
   // transfers so that the sand gains exactly what the float mass lost; a
   // particle left under the minimum gives all it has and is removed.
   std::size_t flagged = 0;
-#pragma omp parallel for schedule(static) reduction(+ : flagged)
+#pragma omp parallel for schedule(dynamic, 256) reduction(+ : flagged)
   for (std::size_t a = 0; a < n; ++a) {
-    if (mat[a] != water) continue;
+    if (!scratch.interface[a] || mat[a] != water) continue;
     double given = 0;
     for (std::uint32_t k = neighbours.begin(a); k < neighbours.end(a); ++k)
       if (const std::uint32_t i = neighbours.index[k]; isSand(i))
@@ -76,9 +93,9 @@ std::size_t absorbWater(ParticleStore& particles, const NeighbourLists& neighbou
     }
   }
   // Pass 4, per sand particle: gather the water and its momentum.
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(dynamic, 256)
   for (std::size_t i = 0; i < n; ++i) {
-    if (!materials[mat[i]].isSand) continue;
+    if (!scratch.interface[i] || !materials[mat[i]].isSand) continue;
     double gain = 0;
     Vec3d momentum = Vec3d::Zero();
     for (std::uint32_t k = neighbours.begin(i); k < neighbours.end(i); ++k) {

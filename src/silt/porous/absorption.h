@@ -19,6 +19,7 @@ struct AbsorptionScratch {
   std::vector<double> given;        // water mass a water particle gives this step
   std::vector<double> gain;
   std::vector<Vec3d> momentumGain;
+  std::vector<char> interface;      // 1: has a neighbour of the other phase
 };
 
 struct AbsorptionParams {

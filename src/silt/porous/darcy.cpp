@@ -4,6 +4,15 @@
 #include <limits>
 
 namespace silt {
+namespace {
+// Below this saturation a particle counts as dry: it neither gives nor, with
+// only dry neighbours, receives. The explicit exchange would otherwise move
+// a wetting front by a kernel radius every step, carrying amounts of order
+// S^steps; those amounts are physically nothing, and keeping them made every
+// particle of a pile "wet" within one frame, so the whole pile paid for the
+// exchange. Pairs with a donor above it are untouched (k_r = S upwind).
+constexpr Real kDrySaturation = Real(1e-6);
+}  // namespace
 
 void updateMaterialLaws(ParticleStore& particles, const std::vector<MaterialParams>& materials, Real waterDensity,
                         Real bulkVolume) {
@@ -34,6 +43,7 @@ void diffuseStoredWater(ParticleStore& particles, const NeighbourLists& neighbou
   scratch.potential.resize(n);
   scratch.limiter.resize(n);
   scratch.change.resize(n);
+  scratch.active.resize(n);
   const Vec3* x = particles.position.data();
   const MaterialIndex* mat = particles.material.data();
   const Real epsilon = Real(0.01) * params.smoothingLength * params.smoothingLength;
@@ -49,8 +59,8 @@ void diffuseStoredWater(ParticleStore& particles, const NeighbourLists& neighbou
   }
   // Q_ij, the same expression from either side with the sign flipped.
   auto pairFlux = [&](std::size_t i, std::uint32_t j) -> Real {
-    // Dry pairs exchange nothing (k_r = 0 upwind): most of a dry pile, skipped cheaply.
-    if (particles.saturation[i] <= 0 && particles.saturation[j] <= 0) return 0;
+    // Dry pairs exchange nothing (k_r = S upwind): most of a dry pile, skipped cheaply.
+    if (particles.saturation[i] <= kDrySaturation && particles.saturation[j] <= kDrySaturation) return 0;
     const MaterialParams &mi = materials[mat[i]], &mj = materials[mat[j]];
     const Vec3 xij = x[i] - x[j];
     const Real r2 = xij.squaredNorm();
@@ -65,13 +75,25 @@ void diffuseStoredWater(ParticleStore& particles, const NeighbourLists& neighbou
   // Pass 1: every pair flux of i's list, kept for pass 2, and the
   // positivity limiter of each donor from its total outflow.
   scratch.pairFlux.resize(neighbours.index.size());
-#pragma omp parallel for schedule(static)
+  // Dynamic: only sand (or the interface) works here, and the Morton order groups it,
+  // so equal index ranges would be unequal work. Each iteration writes only its own particle.
+#pragma omp parallel for schedule(dynamic, 256)
   for (std::size_t i = 0; i < n; ++i) {
     Real out = 0;
-    const bool sand = materials[mat[i]].isSand;
+    // Fluid particles hold no stored water, and a dry sand particle with only
+    // dry neighbours (most of a dry pile) has only dry pairs: neither
+    // exchanges anything, and their list slots are never read.
+    bool wet = materials[mat[i]].isSand && particles.saturation[i] > kDrySaturation;
+    for (std::uint32_t k = neighbours.begin(i); k < neighbours.end(i) && !wet && materials[mat[i]].isSand; ++k)
+      wet = particles.saturation[neighbours.index[k]] > kDrySaturation;
+    scratch.active[i] = wet;
+    if (!wet) {
+      scratch.limiter[i] = 1;
+      continue;
+    }
     for (std::uint32_t k = neighbours.begin(i); k < neighbours.end(i); ++k) {
       const std::uint32_t j = neighbours.index[k];
-      const Real q = sand && j != i && materials[mat[j]].isSand ? pairFlux(i, j) : Real(0);
+      const Real q = j != i && materials[mat[j]].isSand ? pairFlux(i, j) : Real(0);
       scratch.pairFlux[k] = q;
       out += std::max(Real(0), q);
     }
@@ -79,9 +101,13 @@ void diffuseStoredWater(ParticleStore& particles, const NeighbourLists& neighbou
     scratch.limiter[i] = double(out) * dt > available ? Real(available / (double(out) * dt)) : Real(1);
   }
   // Pass 2: the limited, antisymmetric exchange (gather).
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(dynamic, 256)
   for (std::size_t i = 0; i < n; ++i) {
     double net = 0;
+    if (!scratch.active[i]) {
+      scratch.change[i] = 0;
+      continue;
+    }
     for (std::uint32_t k = neighbours.begin(i); k < neighbours.end(i); ++k) {
       const Real q = scratch.pairFlux[k];
       if (q != 0) net += double(q > 0 ? scratch.limiter[i] * q : scratch.limiter[neighbours.index[k]] * q);

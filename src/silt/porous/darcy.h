@@ -16,6 +16,7 @@ struct PorousScratch {
   std::vector<Real> limiter;     // alpha_i = min(1, m_f / (dt Out_i))
   std::vector<double> change;  // double, so that the antisymmetric exchange sums to zero to rounding
   std::vector<Real> pairFlux;  // Q_ij per neighbour-list slot, computed once per step
+  std::vector<char> active;    // 1: sand with water in it or beside it (only these exchange)
 };
 
 struct DarcyParams {

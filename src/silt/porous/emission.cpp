@@ -37,7 +37,9 @@ EmissionResult emitWater(ParticleStore& particles, const NeighbourLists& neighbo
 
   // Pass 1: excess above S = 1, and the surface candidates with their outward normal.
   bool anyCandidate = false;
-#pragma omp parallel for schedule(static) reduction(|| : anyCandidate)
+  // Dynamic: only sand (or the interface) works here, and the Morton order groups it,
+  // so equal index ranges would be unequal work. Each iteration writes only its own particle.
+#pragma omp parallel for schedule(dynamic, 256) reduction(|| : anyCandidate)
   for (std::size_t i = 0; i < n; ++i) {
     if (!isSand(i)) continue;
     const MaterialParams& m = materials[mat[i]];
