@@ -77,7 +77,11 @@ TEST(Checkpoint, InterruptedAndResumedRunMatchesUninterrupted) {
   struct Case {
     std::string scene, spacing, end, extra, mustHappen;  // mustHappen: a stats key that must end above 0
   };
-  for (const Case& c : {Case{"scenes/pour_on_sand.json", "0.006", "0.5", "", "absorbedParticles"},
+  // pour_on_sand at twice its absorption rate: about ten water particles are
+  // absorbed whole by 0.5 s (at its own rate, zero or one), so the resume
+  // crosses that event for sure.
+  for (const Case& c : {Case{"scenes/pour_on_sand.json", "0.006", "0.5", " --set materials.sand.absorptionRate=40",
+                             "absorbedParticles"},
                         Case{"tests/data/oversaturated.json", "0.004", "0.5",
                              " --set bodies.0.saturation=1.3 --set output.fps=50", "emittedParticles"},
                         Case{"scenes/dam_break.json", "0.003", "0.4", "", ""}}) {
