@@ -122,6 +122,32 @@ TEST(Boundary, ContainerWallsContinueTheLattice) {
   EXPECT_NEAR(volume, 0.14 * 0.12 * 0.14 - 0.1 * 0.1 * 0.1, 1e-9);
 }
 
+// slipFaces: the samples beyond only the -z and +z faces are slip; those
+// beyond the floor, its edges under the side walls included, keep friction.
+TEST(Boundary, SlipFacesMarkOnlyTheSamplesBeyondThem) {
+  const double dx = 0.01;
+  const VolumeSamples walls = sampleBoxContainer(Vec3d(0, 0, 0), Vec3d(0.1, 0.1, 0.1), dx, {"+y"}, {"-z", "+z"});
+  ASSERT_EQ(walls.slip.size(), walls.points.size());
+  int slip = 0;
+  for (std::size_t k = 0; k < walls.points.size(); ++k) {
+    const Vec3d& p = walls.points[k];
+    const bool beyondSide = p[2] < 0 || p[2] > 0.1;
+    const bool beyondOther = p[0] < 0 || p[0] > 0.1 || p[1] < 0;
+    EXPECT_EQ(bool(walls.slip[k]), beyondSide && !beyondOther) << p.transpose();
+    slip += walls.slip[k];
+  }
+  EXPECT_EQ(slip, 2 * 2 * 10 * 10);  // two faces, two layers, 10 x 10 cells each
+  // And through a scene: those samples get no friction of either kind.
+  World w = test::loadWorld("scenes/sand_column.json");
+  int frictionless = 0;
+  for (std::size_t b = 0; b < w.boundary.size(); ++b)
+    if (w.boundary.sandFriction[b] == 0) {
+      ++frictionless;
+      EXPECT_TRUE(w.boundary.position[b][2] < 0 || w.boundary.position[b][2] > 0.03);
+    }
+  EXPECT_GT(frictionless, 0);
+}
+
 // The point of the lattice walls: at rest, a fluid lattice touching them has
 // the bulk density everywhere, corners included (a single Akinci layer gave
 // +30 % on faces and +100 % in corners).
