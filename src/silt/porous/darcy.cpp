@@ -83,8 +83,9 @@ void diffuseStoredWater(ParticleStore& particles, const NeighbourLists& neighbou
     // Fluid particles hold no stored water, and a dry sand particle with only
     // dry neighbours (most of a dry pile) has only dry pairs: neither
     // exchanges anything, and their list slots are never read.
-    bool wet = materials[mat[i]].isSand && particles.saturation[i] > kDrySaturation;
-    for (std::uint32_t k = neighbours.begin(i); k < neighbours.end(i) && !wet && materials[mat[i]].isSand; ++k)
+    const bool sand = materials[mat[i]].isSand;
+    bool wet = sand && particles.saturation[i] > kDrySaturation;
+    for (std::uint32_t k = neighbours.begin(i); sand && !wet && k < neighbours.end(i); ++k)
       wet = particles.saturation[neighbours.index[k]] > kDrySaturation;
     scratch.active[i] = wet;
     if (!wet) {
