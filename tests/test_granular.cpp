@@ -61,7 +61,7 @@ TEST(RigidClusters, ProjectionConservesMomentumAndIsRigid) {
     return std::make_pair(p, l);
   };
   const auto before0 = momenta(0), before1 = momenta(1);
-  projectRigidClusters(ps, 2, Real(0.0025));
+  projectRigidClusters(ps, 2, Real(0.0025), {}, {});
   const auto after0 = momenta(0), after1 = momenta(1);
   // The particles' own inertia (2/5 m r_p^2) takes a tiny share of L; r_p = 2.5 mm.
   EXPECT_NEAR((after0.first - before0.first).norm(), 0, 1e-5);
@@ -141,10 +141,8 @@ TEST(Validation, DrySandColumnRunoutFollowsLube2005) {
 
 // A settled dry pile does not creep: between t = 3 s and 4 s, long after the
 // collapse of the a = 2 column has ended (kinetic energy < 1e-5 J by 1 s), no
-// particle moves faster than 1 mm/s on average.
-// DISABLED: it fails today. The top one to three layers creep at 2-5 mm/s
-// (docs/model.md, "Known gaps"). Run it with --gtest_also_run_disabled_tests.
-TEST(Validation, DISABLED_SettledPileDoesNotCreep) {
+// particle moves faster than 1 mm/s on average (the gate).
+TEST(Validation, SettledPileDoesNotCreep) {
   World w = test::loadWorld("scenes/sand_column.json");
   advanceTo(w, 3.0);
   std::vector<Vec3d> before(w.particles.size());

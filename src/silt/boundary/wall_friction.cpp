@@ -7,9 +7,12 @@ namespace silt {
 
 void applyWallFriction(ParticleStore& particles, const BoundaryParticles& boundary,
                        const NeighbourLists& boundaryNeighbours, const CubicSplineKernel& kernel,
-                       const std::vector<MaterialParams>& materials, Real contactDistance, Real dt) {
+                       const std::vector<MaterialParams>& materials, Real contactDistance, Real dt,
+                       WallContacts& deferred) {
   const Real contact2 = contactDistance * contactDistance;
   const std::size_t n = particles.size();
+  deferred.normal.resize(n);
+  deferred.capacity.assign(n, Real(0));
   // Dynamic: only sand (or the interface) works here, and the Morton order groups it,
   // so equal index ranges would be unequal work. Each iteration writes only its own particle.
 #pragma omp parallel for schedule(dynamic, 256)
@@ -42,10 +45,15 @@ void applyWallFriction(ParticleStore& particles, const BoundaryParticles& bounda
     const Real stopped = (normalSpeed < 0 && nearest2 < contact2) ? -normalSpeed : Real(0);  // inelastic contact
     const Vec3 tangential = v - normalSpeed * normal;
     v = tangential + (normalSpeed + stopped) * normal;
+    const Real capacity = (frictionSum / weightSum) * (dt * normalAcceleration + stopped);
+    if (particles.rigid[i]) {  // its cluster takes the friction as one body
+      deferred.normal[i] = normal;
+      deferred.capacity[i] = capacity;
+      continue;
+    }
     const Real speed = tangential.norm();
     if (speed <= 0) continue;
-    const Real loss = std::min(speed, (frictionSum / weightSum) * (dt * normalAcceleration + stopped));
-    v -= (loss / speed) * tangential;
+    v -= (std::min(speed, capacity) / speed) * tangential;
   }
 }
 

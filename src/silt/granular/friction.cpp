@@ -28,7 +28,8 @@ bool isRigid(const Mat3& strainRate, Real density, Real pressure, Real frictionC
 }
 
 void applyGranularFriction(ParticleStore& particles, const NeighbourLists& neighbours, const CubicSplineKernel& kernel,
-                           const std::vector<MaterialParams>& materials, Real spacing, Real dt, GranularScratch& scratch) {
+                           const std::vector<MaterialParams>& materials, Real spacing, Real gravity, Real dt,
+                           GranularScratch& scratch) {
   const std::size_t n = particles.size();
   scratch.stress.resize(n);
   scratch.rigidStress.resize(n);
@@ -66,8 +67,10 @@ void applyGranularFriction(ParticleStore& particles, const NeighbourLists& neigh
     scratch.rigidStress[i] = (rho[i] * spacing * spacing / dt) * strainRate;
     const Real mu = particles.frictionCoefficient[i], c = particles.cohesion[i];  // from S (porous/saturation_laws.h)
     // The yield test's mean stress: the interpolated pressure field where it
-    // exceeds the particle's own (docs/model.md, "Static sand").
-    const Real meanStress = std::max(particles.pressure[i], pressureSum / volumeSum);
+    // exceeds the particle's own, and at least the weight of one grain on its
+    // footprint, rho g dx, the normal stress under a grain resting on others;
+    // the Tait pressure of the top layers is zero (docs/model.md, "Static sand").
+    const Real meanStress = std::max({particles.pressure[i], pressureSum / volumeSum, rho[i] * gravity * spacing});
     if (isRigid(strainRate, rho[i], meanStress, mu, c, spacing, dt)) {
       particles.rigid[i] = 1;
       scratch.stress[i] = scratch.rigidStress[i];  // within the yield surface: what a static particle carries

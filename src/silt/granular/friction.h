@@ -39,11 +39,13 @@ struct GranularScratch {
 //
 // Two choices beyond ZB05/LD09 (docs/model.md, "Static sand"):
 // - the rigid test's mean stress is max(p_i, Shepard-interpolated p of the
-//   sand around i): p_i alone is acoustic noise in a resting block and zero
-//   at a free surface, so static regions broke up where they were loaded;
+//   sand around i, rho_i g dx): p_i alone is acoustic noise in a resting
+//   block and zero in the top layers, so static regions broke up where they
+//   were loaded and a settled pile's surface crept; g is |gravity|;
 // - a rigid neighbour j enters the sum with sigma_r,j (a stress within the
 //   yield surface), not zero, so flowing sand feels the static sand it rests on.
 void applyGranularFriction(ParticleStore& particles, const NeighbourLists& neighbours, const CubicSplineKernel& kernel,
-                           const std::vector<MaterialParams>& materials, Real spacing, Real dt, GranularScratch& scratch);
+                           const std::vector<MaterialParams>& materials, Real spacing, Real gravity, Real dt,
+                           GranularScratch& scratch);
 
 }  // namespace silt

@@ -11,6 +11,48 @@ std::uint32_t findRoot(std::vector<std::uint32_t>& parent, std::uint32_t i) {
   }
   return i;
 }
+// Sequential impulses over the wall contacts of all clusters, in storage
+// order (serial, so the same for any thread count). A few sweeps suffice:
+// the contacts of a resting or sliding body share one velocity.
+constexpr int kFrictionSweeps = 8;
+
+void applyContactFriction(const ParticleStore& particles, const std::vector<Vec3d>& centre,
+                          const std::vector<double>& mass, const std::vector<Eigen::Matrix3d>& inverseInertia,
+                          const std::vector<Vec3>& contactNormal, const std::vector<Real>& frictionCapacity,
+                          std::vector<Vec3d>& velocity, std::vector<Vec3d>& omega) {
+  struct Contact {
+    std::size_t particle;
+    Vec3d normal;
+    double bound;  // the largest tangential impulse (Coulomb)
+    Vec3d impulse = Vec3d::Zero();
+  };
+  std::vector<Contact> contacts;
+  for (std::size_t i = 0; i < frictionCapacity.size(); ++i)
+    if (particles.cluster[i] >= 0 && frictionCapacity[i] > 0)
+      contacts.push_back({i, contactNormal[i].cast<double>(), double(particles.mass[i]) * frictionCapacity[i]});
+  if (contacts.empty()) return;
+  for (int sweep = 0; sweep < kFrictionSweeps; ++sweep) {
+    for (Contact& contact : contacts) {
+      const int c = particles.cluster[contact.particle];
+      const Vec3d r = particles.position[contact.particle].cast<double>() - centre[c];
+      const Vec3d u = velocity[c] + omega[c].cross(r);
+      const Vec3d slip = u - u.dot(contact.normal) * contact.normal;
+      const double slipSpeed = slip.norm();
+      if (slipSpeed <= 0) continue;
+      const Vec3d t = slip / slipSpeed;
+      const Vec3d rt = r.cross(t);
+      const double effectiveInverseMass = 1 / mass[c] + rt.dot(inverseInertia[c] * rt);
+      Vec3d target = contact.impulse - (slipSpeed / effectiveInverseMass) * t;  // stops the point's slip
+      target -= target.dot(contact.normal) * contact.normal;
+      const double size = target.norm();
+      if (size > contact.bound) target *= contact.bound / size;  // the Coulomb disc
+      const Vec3d change = target - contact.impulse;
+      contact.impulse = target;
+      velocity[c] += change / mass[c];
+      omega[c] += inverseInertia[c] * r.cross(change);
+    }
+  }
+}
 }  // namespace
 
 int findRigidClusters(ParticleStore& particles, const NeighbourLists& neighbours,
@@ -44,7 +86,8 @@ int findRigidClusters(ParticleStore& particles, const NeighbourLists& neighbours
   return count;
 }
 
-void projectRigidClusters(ParticleStore& particles, int clusterCount, Real particleRadius) {
+void projectRigidClusters(ParticleStore& particles, int clusterCount, Real particleRadius,
+                          const std::vector<Vec3>& contactNormal, const std::vector<Real>& frictionCapacity) {
   const std::size_t n = particles.size();
   std::vector<double> mass(clusterCount, 0);
   std::vector<Vec3d> centre(clusterCount, Vec3d::Zero()), momentum(clusterCount, Vec3d::Zero()),
@@ -72,14 +115,17 @@ void projectRigidClusters(ParticleStore& particles, int clusterCount, Real parti
     inertia[c] += m * ((r.squaredNorm() + ownInertia) * Eigen::Matrix3d::Identity() - r * r.transpose());
   }
   std::vector<Vec3d> omega(clusterCount), velocity(clusterCount);
+  std::vector<Eigen::Matrix3d> inverseInertia(clusterCount);
   for (int c = 0; c < clusterCount; ++c) {
     velocity[c] = momentum[c] / mass[c];
-    omega[c] = inertia[c].inverse() * angular[c];
+    inverseInertia[c] = inertia[c].inverse();
+    omega[c] = inverseInertia[c] * angular[c];
   }
+  applyContactFriction(particles, centre, mass, inverseInertia, contactNormal, frictionCapacity, velocity, omega);
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < n; ++i) {
     const int c = particles.cluster[i];
-    if (c < 0 || members[c] < 2) continue;
+    if (c < 0) continue;
     const Vec3d r = particles.position[i].cast<double>() - centre[c];
     particles.velocity[i] = (velocity[c] + omega[c].cross(r)).cast<Real>();
   }

@@ -114,15 +114,16 @@ void checkWallEscape(const World& world, Real dt) {
 // read as shear and break a sliding block apart.
 void granularStages(World& world, Real dt) {
   ParticleStore& ps = world.particles;
-  applyGranularFriction(ps, world.fluidNeighbours, world.kernel, world.materials, world.params.spacing, dt,
-                        world.granular);
+  applyGranularFriction(ps, world.fluidNeighbours, world.kernel, world.materials, world.params.spacing,
+                        world.params.gravity.norm(), dt, world.granular);
   applyWallFriction(ps, world.boundary, world.boundaryNeighbours, world.kernel, world.materials,
-                    world.params.spacing, dt);
+                    world.params.spacing, dt, world.wallContacts);
   if (world.hasStickyWalls)
     applyStickiness(ps, world.boundary, world.boundaryNeighbours, world.kernel, world.materials,
                     world.params.supportRadius, dt);
   world.clusterCount = findRigidClusters(ps, world.fluidNeighbours, world.materials, world.clusters);
-  projectRigidClusters(ps, world.clusterCount, Real(0.5) * world.params.spacing);
+  projectRigidClusters(ps, world.clusterCount, Real(0.5) * world.params.spacing, world.wallContacts.normal,
+                       world.wallContacts.capacity);
 }
 
 // Water in sand (physics.md sec. 6 and 7.1 step 2): Darcy flow between sand

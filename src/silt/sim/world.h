@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "silt/boundary/boundary_particles.h"
+#include "silt/boundary/wall_friction.h"
 #include "silt/boundary/wall_guard.h"
 #include "silt/core/kernel.h"
 #include "silt/core/material.h"
@@ -85,6 +86,7 @@ struct World {
   std::vector<char> removeFlags;
   GranularScratch granular;
   ClusterScratch clusters;
+  WallContacts wallContacts;  // rigid sand's wall friction, taken by its cluster
   PorousScratch porous;
   AbsorptionScratch absorption;
   EmissionScratch emission;  // its spawns are appended at the step's end
