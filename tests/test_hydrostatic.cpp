@@ -9,6 +9,9 @@
 
 #include <cmath>
 
+#include "silt/fluid/density.h"
+#include "silt/fluid/forces.h"
+#include "silt/fluid/tait.h"
 #include "silt/sim/step.h"
 #include "test_support.h"
 
@@ -68,3 +71,62 @@ void checkHydrostaticTank(double minDepthInH) {
 
 // The issue's region: every layer deeper than 2 h within 3 %.
 TEST(Validation, HydrostaticTankSettlesToRhoGDepth) { checkHydrostaticTank(2); }
+
+namespace {
+// A free cube of water, 10 particles a side, squeezed to 97 % of its spacing,
+// with no gravity, walls or viscosity: only pressure acts. Returns the
+// accelerations after one force pass, with particle `light` at fraction f
+// of a full particle's mass (a water particle that sand has partly absorbed).
+struct PressurePass {
+  std::vector<Vec3> acceleration;
+  std::vector<Real> mass;
+};
+PressurePass pressurePass(std::size_t light, double fraction) {
+  OrderedJson scene = OrderedJson::parse(R"({
+    "simulation": { "particleSpacing": 0.01, "endTime": 0.1, "gravity": [0, 0, 0], "artificialViscosity": 0 },
+    "domain": { "min": [-0.1, -0.1, -0.1], "max": [0.2, 0.2, 0.2] },
+    "materials": { "water": { "density": 1000, "viscosity": 0 } },
+    "bodies": [ { "material": "water", "box": { "min": [0, 0, 0], "max": [0.1, 0.1, 0.1] } } ] })");
+  World w = buildWorld(parseScene(scene, "squeezed-cube"));
+  ParticleStore& ps = w.particles;
+  const SimulationParams& p = w.params;
+  for (std::size_t i = 0; i < ps.size(); ++i) ps.position[i] *= Real(0.97);
+  ps.mass[light] *= Real(fraction);
+  w.grid.build(ps.position, p.domainMin, p.domainMax - p.domainMin, p.supportRadius);
+  findNeighbours(w.grid, ps.position, p.supportRadius, w.fluidNeighbours);
+  findNeighbours(w.boundary.grid, ps.position, p.supportRadius, w.boundaryNeighbours);
+  computeDensity(ps, w.fluidNeighbours, w.boundary, w.boundaryNeighbours, w.kernel, w.materials);
+  computePressure(ps, w.materials);
+  computeFluidAccelerations(ps, w.fluidNeighbours, w.boundary, w.boundaryNeighbours, w.kernel, w.materials,
+                            {p.gravity, p.smoothingLength, p.speedOfSound, p.artificialViscosity});
+  return {ps.acceleration, ps.mass};
+}
+}  // namespace
+
+// A partly absorbed (light) water particle on the face of a squeezed cube:
+// the pair pressure forces still cancel in sum (momentum holds), and the
+// light particle is pushed out no faster than the full particle in its place
+// (unscaled, the neighbours' pressure would give it 1/f times that).
+TEST(Forces, LightWaterParticleIsNotShotOut) {
+  const PressurePass full = pressurePass(0, 1.0);
+  // The particle pushed out hardest (a corner of the cube) is made light.
+  std::size_t corner = 0;
+  const std::size_t n = full.acceleration.size();
+  ASSERT_EQ(n, 1000u);
+  Real strongest = 0;
+  for (std::size_t i = 0; i < n; ++i)
+    if (full.acceleration[i].norm() > strongest) {
+      strongest = full.acceleration[i].norm();
+      corner = i;
+    }
+  const PressurePass light = pressurePass(corner, 0.2);
+  Vec3d momentum = Vec3d::Zero();
+  double scale = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    momentum += double(light.mass[i]) * light.acceleration[i].cast<double>();
+    scale += double(light.mass[i]) * light.acceleration[i].cast<double>().norm();
+  }
+  EXPECT_LT(momentum.norm(), 1e-5 * scale) << "pair forces cancel";
+  EXPECT_LE(light.acceleration[corner].norm(), 1.01 * full.acceleration[corner].norm());
+  EXPECT_GT(light.acceleration[corner].norm(), 0.2 * full.acceleration[corner].norm()) << "but it is still pushed";
+}

@@ -64,3 +64,36 @@ TEST(MassBalance, RainDropsFollowTheRateAndSeed) {
   EXPECT_NE(a.particles.position, c.particles.position);  // another seed, other drops
   EXPECT_NEAR(totalMass(a, 0), a.ledger.emittedMass[0] - a.ledger.removedMass[0], 1e-9);
 }
+
+// Two jets whose nozzle disks overlap (the second shifted by half its radius):
+// where the first has placed a particle the second must not place another,
+// since a pair closer than 0.75 dx meets a Tait pressure of (rho/rho_0)^7.
+// The refused places are booked (blockedCount), and the mass ledger holds.
+TEST(MassBalance, OverlappingJetsNeverStackParticles) {
+  OrderedJson scene = OrderedJson::parse(R"({
+    "simulation": { "particleSpacing": 0.005, "endTime": 0.1 },
+    "domain": { "min": [-0.1, 0, -0.1], "max": [0.1, 0.3, 0.1] },
+    "materials": { "water": { "density": 1000 } },
+    "emitters": [ { "material": "water", "type": "jet", "center": [0, 0.2, 0], "direction": [0, -1, 0],
+                    "radius": 0.02, "speed": 1 },
+                  { "material": "water", "type": "jet", "center": [0.01, 0.2, 0], "direction": [0, -1, 0],
+                    "radius": 0.02, "speed": 1 } ],
+    "boundaries": [ { "box": { "min": [-0.1, 0, -0.1], "max": [0.1, 0.3, 0.1] }, "open": "top" } ] })");
+  World w = buildWorld(parseScene(scene, "overlapping-jets"));
+  advanceTo(w, 0.1);
+  const ParticleStore& ps = w.particles;
+  double closest = 1;
+  for (std::size_t i = 0; i < ps.size(); ++i)
+    for (std::size_t j = i + 1; j < ps.size(); ++j)
+      closest = std::min(closest, double((ps.position[i] - ps.position[j]).norm()));
+  EXPECT_GT(closest, 0.5 * 0.005) << "no two particles stacked";
+  // Both lattices coincide (the centres are 2 dx apart); two disks of radius
+  // R at distance R/2 share 68 % of their area, so that fraction of the
+  // second jet's places is refused in each of its 20 layers (0.1 s at 1 m/s).
+  const double refusedPerLayer = double(w.ledger.blockedCount[0]) / 20.0;
+  const double perLayer = double(w.emitters[1].pattern.size());
+  EXPECT_GT(refusedPerLayer, 0.55 * perLayer);
+  EXPECT_LT(refusedPerLayer, 0.8 * perLayer);
+  EXPECT_EQ(ps.size() + w.ledger.removedCount[0], w.ledger.emittedCount[0]);
+  EXPECT_NEAR(totalMass(w, 0), w.ledger.emittedMass[0] - w.ledger.removedMass[0], 1e-9);
+}

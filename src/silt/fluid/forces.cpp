@@ -1,8 +1,15 @@
 #include "silt/fluid/forces.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace silt {
+namespace {
+// m / m_particle, at most 1: below 1 only for water that sand has partly absorbed.
+inline Real massFraction(const MaterialParams& material, Real mass) {
+  return mass < material.particleMass ? mass / material.particleMass : Real(1);
+}
+}  // namespace
 
 void computeFluidAccelerations(ParticleStore& particles, const NeighbourLists& neighbours,
                                const BoundaryParticles& boundary, const NeighbourLists& boundaryNeighbours,
@@ -29,6 +36,7 @@ void computeFluidAccelerations(ParticleStore& particles, const NeighbourLists& n
     // pairwise antisymmetric, and equals BT07 eq. 5 for equal masses.
     const Real deltaI = rho[i] / m[i];
     const Real pressureTermI = p[i] / (deltaI * deltaI);
+    const Real fractionI = massFraction(mi, m[i]);
     Vec3 pressureForce = Vec3::Zero();
     Vec3 viscous = Vec3::Zero();
     Vec3 artificial = Vec3::Zero();
@@ -39,7 +47,12 @@ void computeFluidAccelerations(ParticleStore& particles, const NeighbourLists& n
       const Real r2 = xij.squaredNorm();
       const Vec3 gradW = kernel.gradient(xij, std::sqrt(r2));
       const Real deltaJ = rho[j] / m[j];
-      pressureForce -= (pressureTermI + p[j] / (deltaJ * deltaJ)) * gradW;
+      // A pair with a partly absorbed water particle acts as that fraction of
+      // a pair (symmetric, so momentum holds): a light particle counts fully
+      // in the number density, and unscaled its acceleration would be 1/f
+      // times a full one's (docs/model.md, "Light water particles").
+      const Real pairFraction = std::min(fractionI, massFraction(materials[mat[j]], m[j]));
+      pressureForce -= pairFraction * (pressureTermI + p[j] / (deltaJ * deltaJ)) * gradW;
       // Laplacian viscosity with the pair-mean kinematic viscosity.
       const Real nu = Real(0.5) * (particles.viscosity[i] + particles.viscosity[j]);
       const Real vDotX = (vi - v[j]).dot(xij);

@@ -48,9 +48,10 @@ struct Reader {
 }  // namespace
 
 // Every ledger field, one list for writing and reading.
-NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(MassLedger, emittedCount, removedCount, emittedMass, removedMass, initialMass,
-                                   initialStoredWater, absorbedCount, sandEmittedCount, sandMergedCount,
-                                   sandEmittedMass)
+// With defaults, so that a checkpoint written before a field existed still loads.
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(MassLedger, emittedCount, removedCount, emittedMass, removedMass,
+                                                initialMass, initialStoredWater, absorbedCount, sandEmittedCount,
+                                                sandMergedCount, sandEmittedMass, blockedCount)
 
 std::string encodeCheckpoint(const World& world, int frame) {
   nlohmann::json header;
@@ -134,6 +135,7 @@ int readCheckpoint(const std::string& path, World& world) {
     world.particleSteps = header.at("particleSteps").get<std::uint64_t>();
     world.lastTimeStep = header.at("lastTimeStep").get<double>();
     header.at("ledger").get_to(world.ledger);
+    world.ledger.blockedCount.resize(world.ledger.emittedCount.size(), 0);  // absent before emitters could be blocked
     for (std::size_t k = 0; k < world.emitters.size(); ++k) {
       const auto& e = header.at("emitters")[k];
       EmitterState& s = world.emitters[k];

@@ -34,6 +34,7 @@ nlohmann::ordered_json frameStats(const World& world, int frame, double wallSeco
         {"initialMass", world.ledger.initialMass[m]},
         {"emittedCount", world.ledger.emittedCount[m]},
         {"emittedMass", world.ledger.emittedMass[m]},
+        {"blockedCount", world.ledger.blockedCount[m]},
         {"removedCount", world.ledger.removedCount[m]},
         {"removedMass", world.ledger.removedMass[m]}};
     removed += world.ledger.removedCount[m];

@@ -36,12 +36,17 @@ EmitterState makeEmitter(const EmitterSpec& spec, double spacing, std::uint64_t 
   return e;
 }
 
-Emission emit(EmitterState& e, double t0, double t1, double spacing, Real particleMass, ParticleStore& store) {
+Emission emit(EmitterState& e, double t0, double t1, double spacing, Real particleMass, ParticleStore& store,
+              const std::function<bool(const Vec3d&)>& isClear) {
   Emission out;
   const EmitterSpec& s = e.spec;
   if (t1 < s.start || t0 >= s.end) return out;  // inactive during (t0, t1]
   const double begin = std::max(t0, s.start), end = std::min(t1, s.end);
   auto add = [&](const Vec3d& x, const Vec3d& v) {
+    if (isClear && !isClear(x)) {
+      ++out.blocked;
+      return;
+    }
     store.add(x.cast<Real>(), v.cast<Real>(), particleMass, s.material);
     ++out.count;
     out.mass += particleMass;

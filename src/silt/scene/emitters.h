@@ -3,6 +3,7 @@
 // (drops at seeded random positions). Their state is all here, so that a
 // checkpoint can carry it.
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 #include "silt/core/particle_store.h"
@@ -25,10 +26,15 @@ EmitterState makeEmitter(const EmitterSpec& spec, double spacing, std::uint64_t 
 struct Emission {
   std::uint64_t count = 0;
   double mass = 0;
+  std::uint64_t blocked = 0;  // places that isClear refused
 };
 
 // Adds the particles the emitter makes during (t0, t1]. Serial, between stages.
-Emission emit(EmitterState& emitter, double t0, double t1, double spacing, Real particleMass, ParticleStore& store);
+// A place for which isClear (if given) answers false is skipped: a particle
+// born on top of another would meet a pressure of (rho/rho_0)^7 (a nozzle
+// buried in a pile, two jets that overlap, rain into a pool reaching its box).
+Emission emit(EmitterState& emitter, double t0, double t1, double spacing, Real particleMass, ParticleStore& store,
+              const std::function<bool(const Vec3d&)>& isClear = {});
 
 // The next number of a splitmix64 stream, and a uniform double in [0, 1) from it.
 std::uint64_t nextRandom(std::uint64_t& state);

@@ -119,6 +119,7 @@ World buildWorld(const Scene& sceneIn) {
 
   const std::size_t materialCount = scene.materials.size();
   world.ledger.emittedCount.assign(materialCount, 0);
+  world.ledger.blockedCount.assign(materialCount, 0);
   world.ledger.removedCount.assign(materialCount, 0);
   world.ledger.emittedMass.assign(materialCount, 0);
   world.ledger.removedMass.assign(materialCount, 0);

@@ -2,13 +2,33 @@
 
 namespace silt {
 
+namespace {
+// No emitter particle closer than this (in dx) to another: a jet's layers
+// leave one dx apart, so its own stream never blocks it.
+constexpr double kEmitterClearance = 0.75;
+}  // namespace
+
 void emitAndRemove(World& world, double t0, double t1) {
   ParticleStore& ps = world.particles;
+  // The grid holds the particles of this step's start (same indices, moved by
+  // at most a fraction of dx since); those added after it are checked one by one.
+  const std::size_t inGrid = ps.size();
+  const double clearance = kEmitterClearance * world.params.spacing, clearance2 = clearance * clearance;
+  auto isClear = [&](const Vec3d& place) {
+    bool clear = true;
+    world.grid.forEachCandidate(place.cast<Real>(), [&](std::uint32_t j, const Vec3&) {
+      if (clear && (ps.position[j].cast<double>() - place).squaredNorm() < clearance2) clear = false;
+    });
+    for (std::size_t j = inGrid; j < ps.size() && clear; ++j)
+      if ((ps.position[j].cast<double>() - place).squaredNorm() < clearance2) clear = false;
+    return clear;
+  };
   for (auto& emitter : world.emitters) {
     const MaterialIndex m = emitter.spec.material;
-    const Emission e = emit(emitter, t0, t1, world.params.spacing, world.materials[m].particleMass, ps);
+    const Emission e = emit(emitter, t0, t1, world.params.spacing, world.materials[m].particleMass, ps, isClear);
     world.ledger.emittedCount[m] += e.count;
     world.ledger.emittedMass[m] += e.mass;
+    world.ledger.blockedCount[m] += e.blocked;
   }
   // Water that oversaturated sand gave back this step (porous/emission).
   for (const Spawn& s : world.emission.spawns) ps.add(s.position, s.velocity, s.mass, MaterialIndex(world.params.waterMaterial));

@@ -40,6 +40,7 @@ struct SimulationParams {
 // What entered and left the world, per material, for the mass balance.
 struct MassLedger {
   std::vector<std::uint64_t> emittedCount, removedCount;
+  std::vector<std::uint64_t> blockedCount;  // emitter particles not made: their place was taken
   std::vector<double> emittedMass, removedMass, initialMass;
   double initialStoredWater = 0;
   std::uint64_t absorbedCount = 0;  // water particles absorbed whole by sand
