@@ -163,7 +163,7 @@ TEST(Emission, ConservesWaterAndMomentumAndBirthsOutsideTheSand) {
   const Real waterMass = w.materials[p.waterMaterial].particleMass;
   const EmissionResult result =
       emitWater(ps, w.fluidNeighbours, w.boundary, w.boundaryNeighbours, w.kernel, w.materials,
-                {p.waterMaterial, p.waterDensity, p.bulkVolume, p.spacing, waterMass}, w.emission);
+                {p.waterMaterial, p.waterDensity, p.bulkVolume, p.spacing, waterMass}, {}, w.emission);
   totals(water1, momentum1);
   ASSERT_GT(result.spawned, 0u);
   EXPECT_EQ(result.spawned, w.emission.spawns.size());
@@ -216,4 +216,51 @@ TEST(Validation, OversaturatedSandEmitsWaterConservingMass) {
   EXPECT_LT(meanSaturation, 1.2);
   EXPECT_GT(meanSaturation, 0.95) << "emission takes only water above S = 1";
   EXPECT_EQ(w.ledger.removedCount[0] + w.ledger.removedCount[1], 0u);
+}
+
+// A light water particle that unsaturated sand absorbs whole in a step is
+// also, in that step, the nearest light particle to the birth place of an
+// oversaturated neighbour: emission must not top it up, since it is removed
+// at the step's end and the top-up would vanish with it. Over the step, free
+// plus stored water (plus what left the domain) holds to 1e-12.
+TEST(Emission, NeverTopsUpAParticleAbsorbedInTheSameStep) {
+  World w = test::loadWorld("tests/data/oversaturated.json");
+  oversaturate(w, 1.3);
+  ParticleStore& ps = w.particles;
+  const SimulationParams& p = w.params;
+  const double dx = p.spacing, capacity = p.waterDensity * 0.4 * p.bulkVolume;
+  // Only the block's edges are surface candidates (colour < 0.75): the donor is on its top +x edge, the
+  // absorber is its neighbour along that edge.
+  auto topNearest = [&](double x, double z) {
+    std::size_t best = 0;
+    double bestScore = 1e9;
+    for (std::size_t i = 0; i < ps.size(); ++i) {
+      const double score = std::abs(ps.position[i][0] - x) + std::abs(ps.position[i][2] - z) - 10 * ps.position[i][1];
+      if (score < bestScore) bestScore = score, best = i;
+    }
+    return best;
+  };
+  const std::size_t donor = topNearest(0.0675, 0.0225), absorber = topNearest(0.0675, 0.0225 + dx);
+  ASSERT_NE(donor, absorber);
+  ASSERT_NEAR(ps.position[donor][1], ps.position[absorber][1], 1e-6);
+  ps.mass[absorber] -= Real(ps.storedWater[absorber] - 0.5 * capacity);
+  ps.storedWater[absorber] = 0.5 * capacity;
+  updateMaterialLaws(ps, w.materials, p.waterDensity, p.bulkVolume);
+  // A water particle at 5 % of a full one (under minFluidMass = 10 %) where the donor gives birth, Δx out
+  // along the edge's outward normal (+x+y)/√2.
+  const Real fullWater = w.materials[p.waterMaterial].particleMass;
+  ps.add(ps.position[donor] + Real(dx / std::sqrt(2.0)) * Vec3(1, 1, 0), Vec3::Zero(), Real(0.05) * fullWater,
+         MaterialIndex(p.waterMaterial));
+  auto water = [&]() {
+    double total = w.ledger.removedMass[p.waterMaterial];
+    for (std::size_t i = 0; i < ps.size(); ++i)
+      total += ps.storedWater[i] + (int(ps.material[i]) == p.waterMaterial ? double(ps.mass[i]) : 0.0);
+    return total;
+  };
+  const double before = water();
+  step(w, chooseTimeStep(w));
+  EXPECT_EQ(w.ledger.absorbedCount, 1u) << "the light particle is absorbed whole";
+  // Before the fix the donor topped it up (sandMergedCount 1) and the water total fell by 95 % of a particle.
+  EXPECT_EQ(w.ledger.sandMergedCount, 0u) << "the only light particle is leaving";
+  EXPECT_NEAR(water(), before, 1e-12 * before);
 }

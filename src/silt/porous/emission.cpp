@@ -16,7 +16,7 @@ constexpr Real kMergeRange = Real(0.8);
 EmissionResult emitWater(ParticleStore& particles, const NeighbourLists& neighbours,
                          const BoundaryParticles& boundary, const NeighbourLists& boundaryNeighbours,
                          const CubicSplineKernel& kernel, const std::vector<MaterialParams>& materials,
-                         const EmissionParams& params, EmissionScratch& scratch) {
+                         const EmissionParams& params, const std::vector<char>& leaving, EmissionScratch& scratch) {
   const std::size_t n = particles.size();
   scratch.excess.assign(n, 0);
   scratch.candidate.assign(n, 0);
@@ -111,7 +111,7 @@ EmissionResult emitWater(ParticleStore& particles, const NeighbourLists& neighbo
     bool blocked = false;
     for (std::uint32_t k = neighbours.begin(i); k < neighbours.end(i) && !blocked; ++k) {
       const std::uint32_t j = neighbours.index[k];
-      if (j == i) continue;
+      if (j == i || (j < leaving.size() && leaving[j])) continue;
       const Real d = (x[j] - birth).norm();
       const bool lightWater = int(mat[j]) == params.waterMaterial && particles.mass[j] < params.waterMass;
       if (lightWater && d < mergeDistance) {

@@ -55,9 +55,12 @@ struct EmissionResult {
 // up light water particles in place, and leaves the new particles in
 // scratch.spawns for the caller to append. Deterministic: gathers in
 // parallel, decides the births serially in particle order.
+// leaving (empty, or one flag per particle) marks the water particles that
+// absorption took whole this step: they are removed at the step's end, so
+// they are neither topped up (the water would vanish with them) nor in the way.
 EmissionResult emitWater(ParticleStore& particles, const NeighbourLists& neighbours,
                          const BoundaryParticles& boundary, const NeighbourLists& boundaryNeighbours,
                          const CubicSplineKernel& kernel, const std::vector<MaterialParams>& materials,
-                         const EmissionParams& params, EmissionScratch& scratch);
+                         const EmissionParams& params, const std::vector<char>& leaving, EmissionScratch& scratch);
 
 }  // namespace silt

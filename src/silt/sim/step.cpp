@@ -142,7 +142,7 @@ void porousStages(World& world, Real dt) {
   const EmissionResult e = emitWater(
       ps, world.fluidNeighbours, world.boundary, world.boundaryNeighbours, world.kernel, world.materials,
       {p.waterMaterial, p.waterDensity, p.bulkVolume, p.spacing, world.materials[p.waterMaterial].particleMass},
-      world.emission);
+      world.absorbedFlags, world.emission);
   world.ledger.sandEmittedCount += e.spawned;
   world.ledger.sandMergedCount += e.merged;
   world.ledger.sandEmittedMass += e.mass;
