@@ -74,6 +74,57 @@ TEST(RigidClusters, ProjectionConservesMomentumAndIsRigid) {
       EXPECT_NEAR((ps.velocity[i] - ps.velocity[j]).dot(ps.position[i] - ps.position[j]), 0, 1e-5);
 }
 
+// Wall friction on a rigid cluster (sequential impulses): a 4 x 2 x 4 block
+// sliding at 1 m/s along x on a floor, its 16 bottom particles in contact
+// (normal +y), each allowed a tangential impulse of m_i c_i. With little
+// capacity the block loses exactly the summed Coulomb bound of momentum
+// (sliding friction mu N), and nothing across or away from the floor. With
+// enough, the slip of every contact point stops (the block then pivots on
+// its base, as a rigid body stopped at its base does; the floor's push back
+// is the next step's wall pressure).
+TEST(RigidClusters, WallFrictionActsOnTheClusterAsOneBody) {
+  const Real dx = Real(0.005), m = Real(0.2);
+  auto block = [&]() {
+    ParticleStore ps;
+    for (int a = 0; a < 4; ++a)
+      for (int b = 0; b < 2; ++b)
+        for (int c = 0; c < 4; ++c) {
+          ps.add(Vec3(a * dx, b * dx, c * dx), Vec3(1, 0, 0), m, 0);
+          ps.cluster.back() = 0;
+        }
+    return ps;
+  };
+  auto bounds = [&](const ParticleStore& ps, Real capacity) {
+    std::vector<Real> bound(ps.size(), 0);
+    for (std::size_t i = 0; i < ps.size(); ++i)
+      if (ps.position[i][1] == 0) bound[i] = capacity;
+    return bound;
+  };
+  auto momentum = [](const ParticleStore& ps) {
+    Vec3d p = Vec3d::Zero();
+    for (std::size_t i = 0; i < ps.size(); ++i) p += ps.mass[i] * ps.velocity[i].cast<double>();
+    return p;
+  };
+  {  // sliding: 16 contacts x 0.2 kg x 0.05 m/s = 0.16 N s of the block's 6.4 N s
+    ParticleStore ps = block();
+    const std::vector<Vec3> normal(ps.size(), Vec3::UnitY());
+    projectRigidClusters(ps, 1, dx / 2, normal, bounds(ps, Real(0.05)));
+    const Vec3d p = momentum(ps);
+    EXPECT_NEAR(p[0], 32 * 0.2 * 1.0 - 16 * 0.2 * 0.05, 1e-5);
+    EXPECT_NEAR(p[1], 0, 1e-6);
+    EXPECT_NEAR(p[2], 0, 1e-6);
+  }
+  {  // holding: each contact could take 2 m/s
+    ParticleStore ps = block();
+    const std::vector<Vec3> normal(ps.size(), Vec3::UnitY());
+    projectRigidClusters(ps, 1, dx / 2, normal, bounds(ps, Real(2)));
+    for (std::size_t i = 0; i < ps.size(); ++i)
+      if (ps.position[i][1] == 0) EXPECT_NEAR(ps.velocity[i][0], 0, 1e-3) << "bottom particle " << i << " slips";
+    EXPECT_NEAR(momentum(ps)[1], 0, 1e-6);
+    EXPECT_LT(momentum(ps)[0], 0.75 * 32 * 0.2) << "the block has lost momentum along the floor";
+  }
+}
+
 namespace {
 // The front of a deposit as Lube et al. measure it: the end of the continuous
 // layer, not the furthest stray grain. Columns of width dx along the flow are

@@ -93,7 +93,6 @@ void projectRigidClusters(ParticleStore& particles, int clusterCount, Real parti
   std::vector<Vec3d> centre(clusterCount, Vec3d::Zero()), momentum(clusterCount, Vec3d::Zero()),
       angular(clusterCount, Vec3d::Zero());
   std::vector<Eigen::Matrix3d> inertia(clusterCount, Eigen::Matrix3d::Zero());
-  std::vector<int> members(clusterCount, 0);
   // Serial sums in storage order, in double: exact enough and order-fixed.
   for (std::size_t i = 0; i < n; ++i) {
     const int c = particles.cluster[i];
@@ -102,7 +101,6 @@ void projectRigidClusters(ParticleStore& particles, int clusterCount, Real parti
     mass[c] += m;
     centre[c] += m * particles.position[i].cast<double>();
     momentum[c] += m * particles.velocity[i].cast<double>();
-    ++members[c];
   }
   for (int c = 0; c < clusterCount; ++c) centre[c] /= mass[c];
   const double ownInertia = 0.4 * double(particleRadius) * double(particleRadius);
