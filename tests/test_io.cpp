@@ -6,6 +6,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "silt/app/progress.h"
 #include "silt/boundary/mesh.h"
 #include "silt/boundary/sampling.h"
 #include "silt/io/frame.h"
@@ -194,4 +195,14 @@ TEST(FuzzCorpus, EveryInputParsesOrIsRefusedCleanly) {
     ++inputs;
   }
   EXPECT_GE(inputs, 30);
+}
+
+// The ETA comes from the pace of this process. A run resumed at t = 0.2 s of
+// 2.4 s that took 45 s for its first 1/30 s has 2.167 s left: 45 s x 65 =
+// 2925 s, not the 418 s that the fraction of the whole run (0.233 / 2.4) gave.
+TEST(Progress, RemainingTimeCountsOnlyWhatThisProcessSimulated) {
+  EXPECT_NEAR(remainingSeconds(0.2 + 1.0 / 30, 0.2, 2.4, 45.0), 45.0 * (2.4 - 0.2 - 1.0 / 30) * 30, 1e-6);
+  EXPECT_NEAR(remainingSeconds(1.0, 0.0, 4.0, 10.0), 30.0, 1e-12);  // a fresh run: 1 s in 10 s, 3 s left
+  EXPECT_TRUE(std::isnan(remainingSeconds(0.2, 0.2, 2.4, 1.0))) << "nothing done yet";
+  EXPECT_EQ(remainingSeconds(2.4, 0.2, 2.4, 99.0), 0.0);
 }

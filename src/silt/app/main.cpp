@@ -116,7 +116,7 @@ int runCommand(const RunOptions& o) {
     }
     double meshingSeconds = 0;
     int meshedFrames = 0;
-    const double start = omp_get_wtime();
+    const double start = omp_get_wtime(), startTime = world.time;
     const std::uint64_t particleStepsBefore = world.particleSteps;
     const bool finished = runFrames(
         world, schedule,
@@ -134,7 +134,7 @@ int runCommand(const RunOptions& o) {
           }
           lastFrame = frame;
           if (checkpointEvery > 0 && frame > 0 && frame % checkpointEvery == 0) writeCheckpoint(w, frame, checkpointPath);
-          progress.update({w.time, schedule.endTime, frame, schedule.frameCount(), (unsigned long long)w.steps,
+          progress.update({w.time, schedule.endTime, startTime, frame, schedule.frameCount(), (unsigned long long)w.steps,
                            w.lastTimeStep, w.particles.size(),
                            wall > 0 ? double(w.particleSteps - particleStepsBefore) / wall : 0.0, wall});
         },

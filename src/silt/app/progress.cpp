@@ -27,10 +27,15 @@ void printProgressLine(const char* line, bool terminal) {
 
 ProgressReporter::ProgressReporter(bool quiet) : quiet_(quiet), terminal_(isatty(fileno(stderr)) != 0) {}
 
+double remainingSeconds(double simTime, double startTime, double endTime, double wallSeconds) {
+  const double done = simTime - startTime, left = endTime - simTime;
+  if (left <= 0) return 0;
+  return done > 0 ? wallSeconds * left / done : NAN;
+}
+
 void ProgressReporter::update(const ProgressSample& s) {
   if (quiet_) return;
-  const double fraction = s.endTime > 0 ? s.simTime / s.endTime : 1.0;
-  const double eta = fraction > 0 ? s.wallSeconds * (1 - fraction) / fraction : NAN;
+  const double eta = remainingSeconds(s.simTime, s.startTime, s.endTime, s.wallSeconds);
   char line[256];
   std::snprintf(line, sizeof line,
                 "t %.4f/%.4f s  frame %d/%d  steps %llu  dt %.2e s  particles %zu  %.2f M particle-steps/s  "

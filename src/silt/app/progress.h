@@ -7,6 +7,7 @@ namespace silt {
 
 struct ProgressSample {
   double simTime, endTime;
+  double startTime;  // simulated time at which this process began (0, or where a resumed run picked up)
   int frame, frameCount;
   unsigned long long steps;
   double dt;
@@ -14,6 +15,11 @@ struct ProgressSample {
   double particleStepsPerSecond;
   double wallSeconds;
 };
+
+// Wall seconds left, from the pace since this process began: simulated time
+// done here, not since t = 0, so a resumed run does not promise too little.
+// NaN while nothing is done yet.
+double remainingSeconds(double simTime, double startTime, double endTime, double wallSeconds);
 
 class ProgressReporter {
  public:
