@@ -77,10 +77,10 @@ TEST(Checkpoint, InterruptedAndResumedRunMatchesUninterrupted) {
   struct Case {
     std::string scene, spacing, end, extra, mustHappen;  // mustHappen: a stats key that must end above 0
   };
-  // pour_on_sand at twice its absorption rate: about ten water particles are
-  // absorbed whole by 0.5 s (at its own rate, zero or one), so the resume
-  // crosses that event for sure.
-  for (const Case& c : {Case{"scenes/pour_on_sand.json", "0.006", "0.5", " --set materials.sand.absorptionRate=40",
+  // pour_on_sand soaking about twice as fast as its own (k_abs = 0.24 / 0.006 =
+  // 40/s): about ten water particles are absorbed whole by 0.5 s (at its own
+  // rate, zero or one), so the resume crosses that event for sure.
+  for (const Case& c : {Case{"scenes/pour_on_sand.json", "0.006", "0.5", " --set materials.sand.absorptionSpeed=0.24",
                              "absorbedParticles"},
                         Case{"tests/data/oversaturated.json", "0.004", "0.5",
                              " --set bodies.0.saturation=1.3 --set output.fps=50", "emittedParticles"},

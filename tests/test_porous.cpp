@@ -118,6 +118,30 @@ TEST(Validation, WholeAbsorbedParticlesKeepTheWaterTotal) {
   EXPECT_NEAR(total + w.ledger.removedMass[water], free0, 1e-9 * free0);
 }
 
+// absorptionSpeed u makes k_abs = u / dx: the water taken up per unit of
+// contact area then does not depend on the spacing. A water block resting on
+// a dry bed, at dx and dx/2: while the bed is far from full (u = 5 cm/s, the
+// absorption-limited regime) the sand holds the same water after 0.1 s. With
+// a fixed k_abs it would hold about half as much at dx/2 (the soaked layer is
+// half as thick); the 10 % gate is for the top sand layer, which at dx/2 holds
+// half the water and so fills sooner.
+TEST(Validation, AbsorptionSpeedSoaksTheSameAtAnySpacing) {
+  auto storedAfter = [](double spacing) {
+    World w = test::loadWorld("tests/data/soak_speed.json", {"simulation.particleSpacing=" + std::to_string(spacing)});
+    EXPECT_NEAR(w.materials[1].absorptionRate, 0.05 / spacing, 1e-3);
+    advanceTo(w, 0.1);
+    double stored = 0;
+    for (std::size_t i = 0; i < w.particles.size(); ++i) stored += w.particles.storedWater[i];
+    return stored;
+  };
+  const double coarse = storedAfter(0.005), fine = storedAfter(0.0025);
+  RecordProperty("ratio", std::to_string(fine / coarse));
+  std::printf("stored after 0.1 s: %.4g kg at dx = 5 mm, %.4g kg at 2.5 mm (ratio %.3f)\n", coarse, fine,
+              fine / coarse);
+  EXPECT_GT(coarse, 0.02 * 0.08);  // it soaks at all: over 2 % of the 0.08 kg block
+  EXPECT_NEAR(fine / coarse, 1.0, 0.10);
+}
+
 namespace {
 // Raises every sand particle of the world to saturation S, its mass with it.
 void oversaturate(World& w, double saturation) {

@@ -44,7 +44,7 @@ OrderedJson sceneToJson(const Scene& scene) {
   j["domain"] = {{"min", vec(scene.domainMin)}, {"max", vec(scene.domainMax)}};
   OrderedJson materials = OrderedJson::object();
   for (const auto& m : scene.materials)
-    if (m.type == "sand")
+    if (m.type == "sand") {
       materials[m.name] = {{"type", m.type},           {"density", m.density},   {"viscosity", m.viscosity},
                            {"frictionAngle", m.frictionAngle}, {"cohesionDry", m.cohesionDry},
                            {"cohesionWet", m.cohesionWet}, {"idealSaturation", m.idealSaturation},
@@ -52,7 +52,11 @@ OrderedJson sceneToJson(const Scene& scene) {
                            {"capillaryPressure", m.capillaryPressure}, {"mudViscosity", m.mudViscosity},
                            {"oversaturationPressure", m.oversaturationPressure},
                            {"emissionThreshold", m.emissionThreshold}, {"absorptionRate", m.absorptionRate}, {"clusterRange", m.clusterRange}};
-    else
+      if (m.absorptionSpeed > 0) {  // echo the key the scene gave, not both (they exclude each other)
+        materials[m.name].erase("absorptionRate");
+        materials[m.name]["absorptionSpeed"] = m.absorptionSpeed;
+      }
+    } else
       materials[m.name] = {{"type", m.type}, {"density", m.density}, {"viscosity", m.viscosity}};
   j["materials"] = materials;
   OrderedJson bodies = OrderedJson::array();

@@ -28,6 +28,9 @@ struct MaterialSpec {
   double oversaturationPressure = 40000;  // k_o, Pa: pushes water out of sand above S = 1
   double emissionThreshold = 0.05;  // delta_e: surface sand above S = 1 + delta_e emits water particles
   double absorptionRate = 20;   // k_abs, 1/s: how fast touching water soaks in
+  // u_abs, m/s; when > 0, k_abs = u_abs / dx, so the water soaked up per unit
+  // of contact area does not depend on the particle spacing.
+  double absorptionSpeed = 0;
   double clusterRange = 0.9;  // h' as a fraction of the support radius h_s
 };
 

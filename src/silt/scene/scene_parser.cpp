@@ -279,7 +279,11 @@ Scene parseScene(const OrderedJson& document, const std::string& file) {
         spec.oversaturationPressure =
             mr.number("oversaturationPressure", spec.oversaturationPressure, 0, 1e9, "in [0, 1e9] (Pa)");
         spec.emissionThreshold = mr.number("emissionThreshold", spec.emissionThreshold, 0, 1, "in [0, 1]");
+        if (mr.has("absorptionRate") && mr.has("absorptionSpeed"))
+          fail(file, mr.pathOf("absorptionSpeed"), "both absorptionRate and absorptionSpeed",
+               "one of them: absorptionSpeed (m/s) sets absorptionRate to absorptionSpeed / particleSpacing");
         spec.absorptionRate = mr.number("absorptionRate", spec.absorptionRate, 0, 1e4, "in [0, 1e4] (1/s)");
+        spec.absorptionSpeed = mr.number("absorptionSpeed", spec.absorptionSpeed, 0, 100, "in [0, 100] (m/s)");
         spec.clusterRange = mr.number("clusterRange", spec.clusterRange, 0.3, 1, "in [0.3, 1] (fraction of h_s)");
       } else {
         spec.clusterRange = 0;

@@ -184,7 +184,9 @@ World buildWorld(const Scene& sceneIn) {
       mp.porosity = Real(m.porosity);
       mp.permeability = Real(m.permeability);
       mp.capillaryPressure = Real(m.capillaryPressure);
-      mp.absorptionRate = Real(m.absorptionRate);
+      // A rate per water particle soaks a contact layer about dx thick, so the
+      // flux per unit area goes as k_abs dx; u_abs / dx keeps it fixed.
+      mp.absorptionRate = Real(m.absorptionSpeed > 0 ? m.absorptionSpeed / dx : m.absorptionRate);
       mp.oversaturationPressure = Real(m.oversaturationPressure);
       mp.emissionThreshold = Real(m.emissionThreshold);
     }

@@ -16,8 +16,10 @@ void emitAndRemove(World& world, double t0, double t1) {
   const double clearance = kEmitterClearance * world.params.spacing, clearance2 = clearance * clearance;
   auto isClear = [&](const Vec3d& place) {
     bool clear = true;
-    world.grid.forEachCandidate(place.cast<Real>(), [&](std::uint32_t j, const Vec3&) {
-      if (clear && (ps.position[j].cast<double>() - place).squaredNorm() < clearance2) clear = false;
+    const std::uint32_t* sortedIndex = world.grid.sortedIndex();
+    world.grid.forEachCandidateRun(place.cast<Real>(), [&](std::uint32_t begin, std::uint32_t end) {
+      for (std::uint32_t k = begin; k < end && clear; ++k)
+        if ((ps.position[sortedIndex[k]].cast<double>() - place).squaredNorm() < clearance2) clear = false;
     });
     for (std::size_t j = inGrid; j < ps.size() && clear; ++j)
       if ((ps.position[j].cast<double>() - place).squaredNorm() < clearance2) clear = false;
