@@ -72,6 +72,8 @@ TEST(WallGuards, BoxContainerCatchesOnlyAStepThroughAClosedFace) {
   EXPECT_FALSE(escapes({0.2f, 0, 0}, {0.13f, 0, 0})) << "towards the wall from outside";
   EXPECT_FALSE(escapes({0, 0.095f, 0}, {0, 0.2f, 0})) << "out through the open top";
   EXPECT_FALSE(escapes({0.095f, 0.105f, 0}, {0.125f, 0.105f, 0})) << "over the rim";
+  EXPECT_FALSE(escapes({0.115f, 0.09f, 0}, {0.125f, 0.088f, 0})) << "dropped onto the rim and off its far side";
+  EXPECT_TRUE(escapes({0.115f, 0.075f, 0}, {0.125f, 0.073f, 0})) << "through the wall, 2.5 dx under the rim";
   EXPECT_FALSE(escapes({0, 0, 0}, {0.05f, 0.05f, 0.05f})) << "inside";
 
   // The lowest index is reported, with the face.

@@ -69,8 +69,10 @@ void addBoxContainer(WallGuards& guards, const BoundarySpec& spec, double dx, in
     for (int side = 0; side < 2; ++side) {
       if (isOpen(axis, side)) continue;
       const int u = (axis + 1) % 3, v = (axis + 2) % 3;
-      // Up to the far side of a closed neighbouring face (the corners), short of an open one.
-      auto extent = [&](int a, int s) { return isOpen(a, s) ? -0.5 * dx : depth; };
+      // Up to the far side of a closed neighbouring face (the corners). Short of
+      // an open one by the wall's depth: a splash that drops onto the rim and
+      // crosses its far side there goes over the wall, not through it.
+      auto extent = [&](int a, int s) { return isOpen(a, s) ? -depth : depth; };
       const double u0 = lo[u] - extent(u, 0), u1 = hi[u] + extent(u, 1);
       const double v0 = lo[v] - extent(v, 0), v1 = hi[v] + extent(v, 1);
       const double w = side ? hi[axis] : lo[axis];
