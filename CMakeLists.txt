@@ -9,7 +9,8 @@ if(NOT CMAKE_BUILD_TYPE)
 endif()
 
 option(SILT_USE_DOUBLE "Use double instead of float for particle data" OFF)
-option(SILT_NATIVE "Optimise for this machine's CPU (-march=native)" ON)
+option(SILT_NATIVE "Optimise for this machine's CPU (-march=native); OFF gives a portable build" ON)
+option(SILT_PYTHON "Build the Python module (pybind11, for Debian's /usr/bin/python3) into build/python" ON)
 option(SILT_BUILD_TESTS "Build the test suite" ON)
 option(SILT_BUILD_BENCHMARKS "Build the Google Benchmark micro benchmarks" ON)
 option(SILT_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer (scripts/sanitize_tests.sh)" OFF)
@@ -21,6 +22,14 @@ if(SILT_FUZZ)
   # Coverage instrumentation for every object, so the fuzzer sees into the parsers.
   add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
+endif()
+
+# The library is linked into the Python module, a shared object: every object is position-independent.
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+# -march=native is this build's own choice, for its own targets; nothing that
+# links silt inherits it (SILT_NATIVE=OFF: portable).
+if(SILT_NATIVE)
+  add_compile_options(-march=native)
 endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
@@ -80,9 +89,6 @@ target_compile_options(silt_core PUBLIC -Wall -Wextra)
 if(SILT_USE_DOUBLE)
   target_compile_definitions(silt_core PUBLIC SILT_USE_DOUBLE)
 endif()
-if(SILT_NATIVE)
-  target_compile_options(silt_core PUBLIC -march=native)
-endif()
 
 # Surfaces and renders (issue 4): OpenVDB level sets and meshes, libpng, the
 # preview renderer, POV-Ray scenes. Kept apart so the fuzzers need none of it.
@@ -91,6 +97,7 @@ list(APPEND CMAKE_MODULE_PATH /usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}/cmake/OpenV
 find_package(OpenVDB REQUIRED)
 find_package(PNG REQUIRED)
 add_library(silt_visual STATIC
+  src/silt/api/simulation.cpp
   src/silt/surface/grains.cpp
   src/silt/surface/surfaces.cpp
   src/silt/render/camera.cpp
@@ -104,6 +111,10 @@ target_link_libraries(silt_visual PUBLIC silt_core OpenVDB::openvdb PNG::PNG)
 
 add_executable(silt src/silt/app/main.cpp src/silt/app/bench.cpp)
 target_link_libraries(silt PRIVATE silt_visual CLI11::CLI11)
+
+if(SILT_PYTHON)
+  add_subdirectory(python)
+endif()
 
 if(SILT_BUILD_TESTS)
   enable_testing()

@@ -6,7 +6,7 @@
 set -eu
 cd "$(dirname "$0")/.."
 seconds=${1:-60}
-CXX=clang++ cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSILT_FUZZ=ON -DSILT_NATIVE=OFF \
+CXX=clang++ cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSILT_FUZZ=ON -DSILT_NATIVE=OFF -DSILT_PYTHON=OFF \
   -DSILT_BUILD_TESTS=OFF -DSILT_BUILD_BENCHMARKS=OFF > /dev/null
 cmake --build build-fuzz -j2 --target fuzz_scene fuzz_obj fuzz_ply
 for target in scene obj ply; do

@@ -5,7 +5,7 @@
 # long). Any sanitizer report fails the test that triggered it.
 set -eu
 cd "$(dirname "$0")/.."
-cmake -S . -B build-sanitize -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSILT_SANITIZE=ON -DSILT_NATIVE=OFF \
+cmake -S . -B build-sanitize -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSILT_SANITIZE=ON -DSILT_NATIVE=OFF -DSILT_PYTHON=OFF \
   -DSILT_BUILD_BENCHMARKS=OFF > /dev/null
 cmake --build build-sanitize -j2
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1

@@ -24,3 +24,21 @@ target_compile_definitions(silt_tests PRIVATE
 add_dependencies(silt_tests silt)
 gtest_discover_tests(silt_tests WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} DISCOVERY_TIMEOUT 60
                      PROPERTIES TIMEOUT 600)
+
+# The Python module's tests (pytest, Debian's python3-pytest), against the
+# command line built beside it. pytest exits non-zero when it collects no test.
+if(SILT_PYTHON_BUILT)
+  add_test(NAME Python.pytest
+           COMMAND ${CMAKE_COMMAND} -E env PYTHONPATH=${CMAKE_BINARY_DIR}/python SILT_BINARY=$<TARGET_FILE:silt>
+                   ${SILT_PYTHON_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_SOURCE_DIR}/python/tests
+           WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+  set_tests_properties(Python.pytest PROPERTIES TIMEOUT 600)
+endif()
+
+# The Blender add-on in real Blender (Debian's blender, headless): import a
+# short run, render one small frame with Cycles on the CPU, check its pixels.
+# Skipped (exit 77) where Blender is missing or cannot start.
+add_test(NAME Blender.ImportAndRender
+         COMMAND ${CMAKE_SOURCE_DIR}/tests/blender/run.sh $<TARGET_FILE:silt> ${CMAKE_BINARY_DIR}/blender_test
+         WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+set_tests_properties(Blender.ImportAndRender PROPERTIES TIMEOUT 600 SKIP_RETURN_CODE 77)

@@ -1,25 +1,20 @@
 // silt: the command line. Wires scene -> world -> frames -> files; nothing
 // below app/ knows about terminals or flags.
-#include <omp.h>
-
 #include <CLI/CLI.hpp>
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "silt/api/simulation.h"
 #include "silt/app/bench.h"
 #include "silt/app/progress.h"
 #include "silt/boundary/mesh.h"
-#include "silt/io/atomic_file.h"
 #include "silt/io/checkpoint.h"
-#include "silt/io/frame.h"
-#include "silt/io/frame_reader.h"
 #include "silt/render/render_run.h"
-#include "silt/io/output_directory.h"
 #include "silt/scene/scene_parser.h"
-#include "silt/sim/run.h"
 #include "silt/sim/step.h"
 #include "silt/version.h"
 
@@ -28,7 +23,7 @@ namespace {
 constexpr int kExitBadInput = 2;
 constexpr int kExitSimulationFailed = 3;
 
-struct RunOptions {
+struct CliRunOptions {
   std::string sceneFile;
   std::string outputDir;
   std::string resumeDir;
@@ -46,10 +41,8 @@ constexpr int kExitInterrupted = 130;  // 128 + SIGINT, as shells report it
 volatile std::sig_atomic_t gStopSignal = 0;
 extern "C" void onStopSignal(int signal) { gStopSignal = signal; }
 
-int runCommand(const RunOptions& o) {
+int runCommand(const CliRunOptions& o) {
   using namespace silt;
-  if (o.threads > 0) omp_set_num_threads(o.threads);
-  const int threads = omp_get_max_threads();
   std::vector<std::string> overrides = o.sets;
   if (o.endTime >= 0) overrides.push_back("simulation.endTime=" + std::to_string(o.endTime));
   const bool resuming = !o.resumeDir.empty();
@@ -61,112 +54,70 @@ int runCommand(const RunOptions& o) {
                           : !o.outputDir.empty()
                               ? o.outputDir
                               : "output/" + std::filesystem::path(o.sceneFile).stem().string();
-  const std::string checkpointPath = dir + "/checkpoint.silt";
+  const std::string source = resuming ? dir + "/run.json" : o.sceneFile;
 
   // Everything that can reject the input happens before the first file is written.
-  World world;
-  int firstFrame = 0;
+  std::optional<Simulation> built;
   try {
-    if (resuming) {
-      // The resolved scene of the stopped run, and its evolving state.
-      world = buildWorld(loadRunScene(dir + "/run.json", overrides));
-      firstFrame = readCheckpoint(checkpointPath, world) + 1;
-    } else {
-      world = buildWorld(loadScene(o.sceneFile, overrides));
-    }
+    built.emplace(resuming ? Simulation::resume(dir, overrides) : Simulation::fromFile(o.sceneFile, overrides));
   } catch (const SceneError& e) {
     std::fprintf(stderr, "silt: error: %s\n", e.what());
     return kExitBadInput;
   } catch (const MeshError& e) {
-    std::fprintf(stderr, "silt: error: %s (mesh of scene %s)\n", e.what(),
-                 resuming ? (dir + "/run.json").c_str() : o.sceneFile.c_str());
+    std::fprintf(stderr, "silt: error: %s (mesh of scene %s)\n", e.what(), source.c_str());
     return kExitBadInput;
   } catch (const CheckpointError& e) {
     std::fprintf(stderr, "silt: error: %s\n", e.what());
     return kExitBadInput;
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "silt: error: %s: %s\n", resuming ? dir.c_str() : o.sceneFile.c_str(), e.what());
+    std::fprintf(stderr, "silt: error: %s: %s\n", source.c_str(), e.what());
     return kExitBadInput;
   }
-  const FrameSchedule schedule{world.scene.output.fps, world.scene.simulation.endTime};
-  const int checkpointEvery = world.scene.output.checkpointEvery;
+  Simulation& sim = *built;
+  sim.setThreads(o.threads);
+  const FrameSchedule schedule = sim.schedule();
+  const World& world = sim.world();
   if (!o.quiet)
     std::fprintf(stderr, "silt %s: %s -> %s: %zu particles, %zu boundary samples, c = %.3g m/s, %d frames, %d threads%s\n",
-                 kVersion, resuming ? (dir + "/run.json").c_str() : o.sceneFile.c_str(), dir.c_str(),
-                 world.particles.size(), world.boundary.size(), double(world.params.speedOfSound),
-                 schedule.frameCount(), threads,
+                 kVersion, source.c_str(), dir.c_str(), world.particles.size(), world.boundary.size(),
+                 double(world.params.speedOfSound), schedule.frameCount(), sim.threads(),
                  resuming ? (", resumed at t = " + std::to_string(world.time) + " s").c_str() : "");
   std::signal(SIGINT, onStopSignal);
   std::signal(SIGTERM, onStopSignal);
-  int lastFrame = firstFrame - 1;
   try {
-    OutputDirectory out(dir, world.scene.output.formats, resuming ? firstFrame : 0, schedule.fps);
-    if (!resuming) out.writeRunInfo(world, threads);
     ProgressReporter progress(o.quiet);
-    const VisualScene visual = makeVisualScene(world.scene);
-    // The automatic camera frames frame 0 (as `silt render` does), read back when resuming.
-    Vec3d viewLo = world.scene.domainMin, viewHi = world.scene.domainMax;
-    bool framed = false;
-    if (resuming && std::filesystem::exists(dir + "/particles_000000.ply")) {
-      try {
-        framingBounds(visual, readPlyFrame(dir + "/particles_000000.ply"), viewLo, viewHi);
-        framed = true;
-      } catch (const std::exception&) {
-      }
-    }
-    double meshingSeconds = 0;
-    int meshedFrames = 0;
-    const double start = omp_get_wtime(), startTime = world.time;
+    const double startTime = world.time;
     const std::uint64_t particleStepsBefore = world.particleSteps;
-    const bool finished = runFrames(
-        world, schedule,
-        [&](const World& w, int frame) {
-          const double wall = omp_get_wtime() - start;
-          out.writeFrame(w, frame, wall);
-          if (!framed || w.scene.output.surfaces) {
-            const Frame f = collectFrame(w, frame);
-            if (!framed) framingBounds(visual, f, viewLo, viewHi);
-            framed = true;
-            if (w.scene.output.surfaces) {
-              meshingSeconds += writeFrameSurfaces(visual, f, dir);
-              ++meshedFrames;
-            }
-          }
-          lastFrame = frame;
-          if (checkpointEvery > 0 && frame > 0 && frame % checkpointEvery == 0) writeCheckpoint(w, frame, checkpointPath);
-          progress.update({w.time, schedule.endTime, startTime, frame, schedule.frameCount(), (unsigned long long)w.steps,
-                           w.lastTimeStep, w.particles.size(),
-                           wall > 0 ? double(w.particleSteps - particleStepsBefore) / wall : 0.0, wall});
-        },
-        firstFrame, [] { return gStopSignal != 0; });
+    silt::RunOptions run;
+    run.preview = !o.noPreview;
+    run.stop = [] { return gStopSignal != 0; };
+    run.onFrame = [&](const World& w, int frame, double wall) {
+      progress.update({w.time, schedule.endTime, startTime, frame, schedule.frameCount(), (unsigned long long)w.steps,
+                       w.lastTimeStep, w.particles.size(),
+                       wall > 0 ? double(w.particleSteps - particleStepsBefore) / wall : 0.0, wall});
+    };
+    const RunSummary done = sim.run(dir, run);
     progress.finish();
-    if (!finished) {
-      writeCheckpoint(world, lastFrame, checkpointPath);
+    if (!done.finished) {
       std::fprintf(stderr, "silt: stopped by signal %d at t = %.6g s; checkpoint %s. Continue with: silt run --resume %s\n",
-                   int(gStopSignal), world.time, checkpointPath.c_str(), dir.c_str());
+                   int(gStopSignal), world.time, done.checkpointPath.c_str(), dir.c_str());
       return kExitInterrupted;
     }
-    const double wall = omp_get_wtime() - start;
     if (!o.quiet)
       std::fprintf(stderr, "done: %llu steps in %s, %.2f M particle-steps/s; %s\n", (unsigned long long)world.steps,
-                   formatDuration(wall).c_str(),
-                   wall > 0 ? 1e-6 * double(world.particleSteps - particleStepsBefore) / wall : 0.0,
+                   formatDuration(done.wallSeconds).c_str(),
+                   done.wallSeconds > 0 ? 1e-6 * double(done.particleSteps) / done.wallSeconds : 0.0,
                    describeStageSplit(world.times).c_str());
-    if (!o.quiet && meshedFrames > 0)
-      std::fprintf(stderr, "surfaces: %d frames, %.2f s meshing per frame\n", meshedFrames, meshingSeconds / meshedFrames);
-    if (world.scene.output.preview && !o.noPreview) {
-      const double renderStart = omp_get_wtime();
-      const Camera camera = makeCamera(world.scene.camera, viewLo, viewHi, 640, 480);
-      writeFileAtomically(dir + "/preview.png",
-                          encodePng(renderPreviewFrame(visual, camera, collectFrame(world, lastFrame))));
-      if (!o.quiet)
-        std::fprintf(stderr, "preview: %s/preview.png (%.2f s; silt render %s for every frame)\n", dir.c_str(),
-                     omp_get_wtime() - renderStart, dir.c_str());
-    }
+    if (!o.quiet && done.meshedFrames > 0)
+      std::fprintf(stderr, "surfaces: %d frames, %.2f s meshing per frame\n", done.meshedFrames,
+                   done.meshingSeconds / done.meshedFrames);
+    if (!o.quiet && !done.previewPath.empty())
+      std::fprintf(stderr, "preview: %s (%.2f s; silt render %s for every frame)\n", done.previewPath.c_str(),
+                   done.previewSeconds, dir.c_str());
   } catch (const SimulationError& e) {
     std::fprintf(stderr, "\nsilt: simulation failed: %s\n", e.what());
-    if (std::filesystem::exists(checkpointPath))
-      std::fprintf(stderr, "silt: the last good checkpoint is %s\n", checkpointPath.c_str());
+    if (std::filesystem::exists(dir + "/checkpoint.silt"))
+      std::fprintf(stderr, "silt: the last good checkpoint is %s/checkpoint.silt\n", dir.c_str());
     return kExitSimulationFailed;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "\nsilt: error: %s\n", e.what());
@@ -183,7 +134,7 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", std::string("silt ") + silt::kVersion + " (" + silt::kGitRevision + ")");
   app.require_subcommand(1);
 
-  RunOptions run;
+  CliRunOptions run;
   CLI::App* runApp = app.add_subcommand("run", "Simulate a scene and write frames, stats.jsonl and run.json");
   runApp->add_option("scene", run.sceneFile, "Scene file (JSON, see docs/scene-format.md)");
   runApp->add_option("--resume", run.resumeDir,

@@ -117,17 +117,11 @@ void framingBounds(const VisualScene& v, const Frame& frame, Vec3d& lo, Vec3d& h
     lo = lo.cwiseMin(p);
     hi = hi.cwiseMax(p);
   };
-  for (const auto& b : v.scene.boundaries) {
-    if (b.shape.kind == ShapeSpec::Kind::Box) {
-      add(b.shape.min);
-      add(b.shape.max);
-    } else if (b.shape.kind == ShapeSpec::Kind::Sphere) {
-      add(b.shape.center.array() - b.shape.radius);
-      add(b.shape.center.array() + b.shape.radius);
-    }
-  }
-  for (const auto& triangle : v.meshTriangles)  // the meshes makeVisualScene read
-    for (const auto& corner : triangle) add(Vec3d(corner[0], corner[1], corner[2]));
+  // What the action is: the particles, where the emitters put more, and the
+  // obstacles (spheres, meshes) they meet. Box boundaries are containers,
+  // mostly far larger than what moves in them: framed only when nothing else is.
+  for (std::size_t i = 0; i < frame.count; ++i)
+    add(Vec3d(frame.position[3 * i], frame.position[3 * i + 1], frame.position[3 * i + 2]));
   for (const auto& e : v.scene.emitters) {
     if (e.kind == EmitterSpec::Kind::Jet) add(e.center);
     else {
@@ -135,14 +129,33 @@ void framingBounds(const VisualScene& v, const Frame& frame, Vec3d& lo, Vec3d& h
       add(e.boxMax);
     }
   }
-  for (std::size_t i = 0; i < frame.count; ++i)
-    add(Vec3d(frame.position[3 * i], frame.position[3 * i + 1], frame.position[3 * i + 2]));
+  for (const auto& b : v.scene.boundaries)
+    if (b.shape.kind == ShapeSpec::Kind::Sphere) {
+      add(b.shape.center.array() - b.shape.radius);
+      add(b.shape.center.array() + b.shape.radius);
+    }
+  for (const auto& triangle : v.meshTriangles)  // the meshes makeVisualScene read
+    for (const auto& corner : triangle) add(Vec3d(corner[0], corner[1], corner[2]));
+  if ((lo.array() > hi.array()).any())
+    for (const auto& b : v.scene.boundaries)
+      if (b.shape.kind == ShapeSpec::Kind::Box) {
+        add(b.shape.min);
+        add(b.shape.max);
+      }
   if ((lo.array() > hi.array()).any()) {
     lo = v.scene.domainMin;
     hi = v.scene.domainMax;
   }
   lo = lo.cwiseMax(v.scene.domainMin);
   hi = hi.cwiseMin(v.scene.domainMax);
+}
+
+void framingBounds(const VisualScene& v, const Frame& first, const Frame& last, Vec3d& lo, Vec3d& hi) {
+  Vec3d lastLo, lastHi;
+  framingBounds(v, first, lo, hi);
+  framingBounds(v, last, lastLo, lastHi);
+  lo = lo.cwiseMin(lastLo);
+  hi = hi.cwiseMax(lastHi);
 }
 
 Image renderPreviewFrame(const VisualScene& v, const Camera& camera, const Frame& frame) {
@@ -192,9 +205,9 @@ int renderRun(const RenderOptions& options) {
   const bool final = options.quality == "final";
   if (final && !povrayAvailable())
     throw std::runtime_error("--quality final needs POV-Ray (Debian package povray; scripts/setup.sh installs it)");
-  // One camera for every frame: framed on frame 0 (or the first there is), so the view does not jump.
+  // One camera for every frame, framed on the first and the last, so the view does not jump.
   Vec3d lo, hi;
-  framingBounds(v, readPlyFrame(all.front().second), lo, hi);
+  framingBounds(v, readPlyFrame(all.front().second), readPlyFrame(all.back().second), lo, hi);
   const Camera camera = makeCamera(v.scene.camera, lo, hi, options.width, options.height);
   const fs::path out = fs::path(options.runDir) / "render";
   fs::create_directories(out);

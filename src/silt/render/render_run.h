@@ -22,9 +22,13 @@ struct VisualScene {
 };
 VisualScene makeVisualScene(const Scene& scene);
 
-// The box that the automatic camera frames: box boundaries, meshes,
-// emitters and the particles of the given frame, clipped to the domain.
+// The box that the automatic camera frames, clipped to the domain: the
+// particles of the given frame, the emitters, sphere and mesh boundaries (box
+// boundaries only when there is nothing else).
 void framingBounds(const VisualScene& v, const Frame& frame, Vec3d& lo, Vec3d& hi);
+// The union of the boxes of two frames (a run's first and last), so that the
+// view holds the action from start to end.
+void framingBounds(const VisualScene& v, const Frame& first, const Frame& last, Vec3d& lo, Vec3d& hi);
 
 Image renderPreviewFrame(const VisualScene& v, const Camera& camera, const Frame& frame);
 

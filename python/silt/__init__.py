@@ -1,0 +1,20 @@
+"""silt: water and sand in one SPH simulation, from Python.
+
+    import silt
+    scene = silt.load_scene("scenes/first_run.json", overrides={"simulation.endTime": 0.5})
+    sim = silt.Simulation(scene, threads=2)
+    sim.advance_to(0.5)          # releases the GIL; Ctrl-C stops it between two steps
+    p = sim.particles            # numpy arrays: position (n, 3), velocity, id, material, saturation, ...
+    sim.write_frame("out/")      # particles_NNNNNN.ply (and .vtu), as `silt run` writes them
+    f = silt.read_frame("out/particles_000015.ply")
+
+A bad scene raises silt.SceneError with the command line's message (file, JSON
+path, what was found, what is allowed). docs/tutorial.md has a walk-through.
+"""
+from . import _silt
+from ._silt import (CheckpointError, FrameReadError, Scene, SceneError, Simulation, SimulationError, load_scene,
+                    read_frame)
+
+__version__ = _silt.__version__
+__all__ = ["load_scene", "Simulation", "read_frame", "Scene", "SceneError", "CheckpointError",
+           "SimulationError", "FrameReadError"]
