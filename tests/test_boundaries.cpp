@@ -30,7 +30,7 @@ TEST(Boundaries, MeshContainerAndSphereObstacleHoldWater) {
   EXPECT_GT(worstInside, 0.0) << "a particle entered the sphere obstacle";
 }
 
-// CBP05 stickiness, saturation-guided (physics.md sec. 3.2 pitfall): a damp
+// CBP05 stickiness, saturation-guided (docs/model.md): a damp
 // sand particle one spacing above a sticky plane, at zero gravity, is pulled
 // towards it by about dt a_max (the profile's peak, d = d_stick / 2); dry and
 // fully saturated sand are not (c(S) = 0 there).

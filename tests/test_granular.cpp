@@ -12,7 +12,7 @@ using namespace silt;
 
 // Simple shear v = (gamma y, 0, 0): D has D_xy = D_yx = gamma/2. The flowing
 // stress must sit exactly on the yield surface, sqrt(3) sigma_s = mu p + c
-// (physics.md decision 6), and oppose the shear (tension positive: sigma_xy > 0).
+// (docs/model.md), and oppose the shear (tension positive: sigma_xy > 0).
 TEST(GranularFriction, SimpleShearStressSitsOnTheYieldSurface) {
   Mat3 strainRate = Mat3::Zero();
   strainRate(0, 1) = strainRate(1, 0) = Real(0.5 * 3.0);

@@ -161,7 +161,7 @@ TEST(Boundary, RestingFluidSeesBulkDensityAtWallsAndCorners) {
     lo = std::min(lo, double(w.particles.density[i]));
     hi = std::max(hi, double(w.particles.density[i]));
   }
-  // The cubic-spline lattice sum is 0.99997 rho_0 (physics.md sec. 1.1 kernel, h_s = 2 dx).
+  // The cubic-spline lattice sum is 0.99997 rho_0 (docs/model.md, h_s = 2 dx).
   EXPECT_NEAR(lo, 1000 * 0.99997, 0.5);
   EXPECT_NEAR(hi, 1000 * 0.99997, 0.5);
 }

@@ -8,7 +8,7 @@
 
 using namespace silt;
 
-// LD09 eq. 6 and sec. 3 at chosen points (physics.md sec. 7).
+// LD09 eq. 6 and sec. 3 at chosen points (docs/model.md).
 TEST(SaturationLaws, EquationSixAtChosenPoints) {
   const SaturationLaw law{100, 900, Real(0.4), 5};
   EXPECT_FLOAT_EQ(law.cohesion(0), 100);                      // dry
@@ -159,7 +159,7 @@ void oversaturate(World& w, double saturation) {
 // One emission pass over an oversaturated block (S = 2) with a sheared
 // velocity field: water particles are born outside the sand, the water moved
 // equals what the pores lost, no pore is drained below S = 1, and momentum
-// is conserved (physics.md sec. 6.6).
+// is conserved (docs/model.md).
 TEST(Emission, ConservesWaterAndMomentumAndBirthsOutsideTheSand) {
   World w = test::loadWorld("tests/data/oversaturated.json");
   oversaturate(w, 2.0);

@@ -30,7 +30,7 @@ void applyStickiness(ParticleStore& particles, const BoundaryParticles& boundary
     }
     const Real awayNorm = away.norm();
     if (peak <= 0 || awayNorm <= 0) continue;
-    // Saturation-guided strength (physics.md decision 10): c(S)/c_wet, 1 at S'.
+    // Saturation-guided strength (docs/model.md): c(S)/c_wet, 1 at S'.
     const Real strength = std::min(Real(1), particles.cohesion[i] / mi.law.cohesionWet);
     const Real kStick = 4 * peak / stickDistance * strength;
     const Real d = nearest;

@@ -1,6 +1,6 @@
 #pragma once
 // Damp sand sticking to walls and meshes (Clavet, Beaudoin & Poulin 2005,
-// sec. 3.2; physics.md sec. 3.2 and decision 10): within d_stick = 2 dx of
+// sec. 3.2; docs/model.md): within d_stick = 2 dx of
 // a sticky wall's samples a sand particle is pulled towards it by
 // dv = -dt k d (1 - d/d_stick) n, n the wall's outward normal, with
 // k = k_max c(S)/c_wet (LD09: stickiness guided by saturation), so dry and

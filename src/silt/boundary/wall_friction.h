@@ -14,7 +14,7 @@ struct WallContacts {
   std::vector<Real> capacity;
 };
 
-// Coulomb friction of sand against walls (ZB05 sec. 6; physics.md sec. 4.3):
+// Coulomb friction of sand against walls (ZB05 sec. 6; docs/model.md):
 // the tangential velocity loses min(|v_t|, mu_b dt a_n), with a_n the normal
 // part of the wall's pressure acceleration and n = -sum_b V_b grad W_ib / |.|.
 //

@@ -1,6 +1,6 @@
 #pragma once
 // Cubic spline (Monaghan M4) written with the support radius h_s, q = r / h_s.
-// physics.md sec. 1.1 [SRC: SPlisHSPlasH SPHKernels.h, CubicKernel].
+// docs/model.md [SRC: SPlisHSPlasH SPHKernels.h, CubicKernel].
 #include <cmath>
 
 #include "silt/core/types.h"

@@ -22,7 +22,7 @@ struct MaterialParams {
 
 // The rest density of one particle. Sand: the material's (grains only),
 // scaled by the particle's mass over a fresh particle's, since wet sand
-// (grains + stored water) is denser at rest (physics.md sec. 7, dynamic
+// (grains + stored water) is denser at rest (docs/model.md, dynamic
 // mass). Without it a 40 % saturated column is 10 % over its rest density and
 // the Tait pressure blows it apart. Water keeps its material's: a partly
 // absorbed (lighter) water particle is a sub-resolution remnant, and with a

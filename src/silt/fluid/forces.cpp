@@ -23,7 +23,7 @@ void computeFluidAccelerations(ParticleStore& particles, const NeighbourLists& n
   const Real* p = particles.pressure.data();
   const MaterialIndex* mat = particles.material.data();
   const Real h = params.smoothingLength;
-  const Real epsilon = Real(0.01) * h * h;  // keeps 1/r^2 finite (physics.md sec. 1.2)
+  const Real epsilon = Real(0.01) * h * h;  // keeps 1/r^2 finite (docs/model.md)
   const Real alphaTerm = 2 * params.artificialViscosity * h * params.speedOfSound;
   constexpr Real kViscosityFactor = 2 * (3 + 2);  // 2(d + 2), d = 3 (Monaghan 2005 eq. 6.5)
 

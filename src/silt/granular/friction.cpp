@@ -16,7 +16,7 @@ Mat3 frictionalStress(const Mat3& strainRate, Real pressure, Real frictionCoeffi
   if (magnitude < Real(1e-6)) return Mat3::Zero();
   const Real yield = frictionCoefficient * std::max(pressure, Real(0)) + cohesion;  // Mohr-Coulomb
   // ZB05 write -(...) D in their compression-positive convention; with
-  // silt's tension-positive stress (physics.md sec. 0.1) friction opposes
+  // silt's tension-positive stress (docs/model.md) friction opposes
   // shear like a viscous stress, hence the + sign.
   return (yield * std::sqrt(Real(2) / Real(3)) / magnitude) * shear;
 }
@@ -82,7 +82,7 @@ void applyGranularFriction(ParticleStore& particles, const NeighbourLists& neigh
     scratch.stress[i] *= invRho2;
     scratch.rigidStress[i] *= invRho2;
   }
-  // Pass 2: the divergence of the frictional stress on flowing sand (symmetric form, physics.md sec. 1.2).
+  // Pass 2: the divergence of the frictional stress on flowing sand (symmetric form, docs/model.md).
 #pragma omp parallel for schedule(dynamic, 256)
   for (std::size_t i = 0; i < n; ++i) {
     Vec3 acceleration = Vec3::Zero();
@@ -99,7 +99,7 @@ void applyGranularFriction(ParticleStore& particles, const NeighbourLists& neigh
         rigidAcceleration += m[j] * (rigidTermI + scratch.rigidStress[j]) * gradW;
       }
       // Friction may slow the deformation but not reverse it: at most the
-      // acceleration of sigma_r, which cancels it in one step (physics.md sec. 4.4).
+      // acceleration of sigma_r, which cancels it in one step (docs/model.md).
       const Real limit = rigidAcceleration.norm(), magnitude = acceleration.norm();
       if (magnitude > limit) acceleration *= limit / magnitude;
     }

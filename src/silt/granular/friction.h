@@ -1,5 +1,5 @@
 #pragma once
-// Sand as a fluid (ZB05 in SPH; LD09 sec. 2; physics.md sec. 4): strain rate
+// Sand as a fluid (ZB05 in SPH; LD09 sec. 2; docs/model.md): strain rate
 // from the SPH velocity gradient, the rigid (static-friction) test against
 // Mohr-Coulomb with cohesion, and the frictional stress of flowing sand.
 #include <vector>
@@ -12,17 +12,17 @@
 namespace silt {
 
 // sigma_s = |dev(sigma)| = sqrt(1/2 dev(sigma):dev(sigma)), so that sqrt(3) sigma_s is the
-// von Mises equivalent stress (physics.md sec. 4.1).
+// von Mises equivalent stress (docs/model.md).
 Real shearStress(const Mat3& stress);
 
 // Frictional stress of flowing sand, normalised so that sqrt(3) sigma_s equals
-// mu p + c exactly (physics.md decision 6): sigma_f = (mu p + c) sqrt(2/3) Dbar / |Dbar|
+// mu p + c exactly (docs/model.md): sigma_f = (mu p + c) sqrt(2/3) Dbar / |Dbar|
 // (tension positive, so it opposes shear; ZB05's minus sign is their convention),
 // with Dbar the deviatoric strain rate; zero for |Dbar| < 1e-6 1/s. p is clamped at 0.
 Mat3 frictionalStress(const Mat3& strainRate, Real pressure, Real frictionCoefficient, Real cohesion);
 
 // LD09 eq. 5: rigid if sqrt(3) sigma_s(sigma_r) < mu sigma_m + c, with the rigid stress
-// sigma_r = rho D dx^2 / dt (ZB05 in tension-positive form; physics.md sec. 4.3) and sigma_m = p.
+// sigma_r = rho D dx^2 / dt (ZB05 in tension-positive form; docs/model.md) and sigma_m = p.
 bool isRigid(const Mat3& strainRate, Real density, Real pressure, Real frictionCoefficient, Real cohesion,
              Real spacing, Real dt);
 
@@ -33,7 +33,7 @@ struct GranularScratch {
 };
 
 // From the predicted velocities v*: strain rate of each sand particle (sand
-// neighbours, difference form, physics.md sec. 1.2), rigid test (writes
+// neighbours, difference form, docs/model.md), rigid test (writes
 // particles.rigid), and the frictional force on flowing sand added to the
 // velocity: v** = v* + dt sum_j m_j (sigma_i/rho_i^2 + sigma_j/rho_j^2) grad W_ij.
 //

@@ -1,5 +1,5 @@
 #pragma once
-// Rigid clusters (LD09 sec. 2, fig. 2a; physics.md decision 7 and sec. 5.3a):
+// Rigid clusters (LD09 sec. 2, fig. 2a; docs/model.md):
 // rigid sand particles closer than h' are joined by union-find; each
 // cluster's velocities are projected onto one rigid motion that keeps the
 // cluster's linear and angular momentum.

@@ -1,6 +1,6 @@
 #pragma once
 // Water particles soaking into unsaturated sand (LAD08 as reconstructed,
-// physics.md sec. 6.4): requests limited by the water particle's mass and
+// docs/model.md): requests limited by the water particle's mass and
 // by the sand's pore capacity (two-pass gather), momentum carried into the
 // sand, exact bookkeeping so that free + stored water is conserved.
 #include <vector>

@@ -48,7 +48,7 @@ void diffuseStoredWater(ParticleStore& particles, const NeighbourLists& neighbou
   const MaterialIndex* mat = particles.material.data();
   const Real epsilon = Real(0.01) * params.smoothingLength * params.smoothingLength;
   const Real v2 = params.bulkVolume * params.bulkVolume;
-  // Hydraulic potential (physics.md sec. 6.2): p(S) = k_p S + k_o max(0, S - 1), gravity folded in.
+  // Hydraulic potential (docs/model.md): p(S) = k_p S + k_o max(0, S - 1), gravity folded in.
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < n; ++i) {
     const MaterialParams& m = materials[mat[i]];

@@ -1,6 +1,6 @@
 #pragma once
 // Water moving between sand particles by Darcy flow (LAD08 as reconstructed,
-// physics.md sec. 6.2-6.3): pairwise, antisymmetric, positivity-limited, so
+// docs/model.md): pairwise, antisymmetric, positivity-limited, so
 // the stored water is conserved to rounding and never negative.
 #include <vector>
 

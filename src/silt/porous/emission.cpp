@@ -4,7 +4,7 @@
 
 namespace silt {
 namespace {
-// The sand colour field below which a particle is on the surface (physics.md
+// The sand colour field below which a particle is on the surface (docs/model.md
 // sec. 6.6); inside the lattice, sum_j V_j W_ij is 1 (partition of unity).
 constexpr Real kSurfaceColour = Real(0.75);
 // No birth closer than this (in dx) to another particle or a wall sample.

@@ -1,6 +1,6 @@
 #pragma once
 // Oversaturated surface sand giving water back as water particles (LAD08 as
-// reconstructed, physics.md sec. 6.6, "gathered emission"): a surface sand
+// reconstructed, docs/model.md): a surface sand
 // particle above S = 1 + delta_e gathers the excess water (above S = 1) of
 // itself and its oversaturated sand neighbours; when that reaches one full
 // water particle, the particle is born just outside the surface, with the

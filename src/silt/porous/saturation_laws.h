@@ -1,5 +1,5 @@
 #pragma once
-// Saturation -> material laws (LD09 eq. 6 and sec. 3; physics.md decision 9
+// Saturation -> material laws (LD09 eq. 6 and sec. 3; docs/model.md
 // and sec. 7). S is clamped to [0, 1] in the laws.
 #include <algorithm>
 

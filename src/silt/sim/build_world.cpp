@@ -103,7 +103,7 @@ World buildWorld(const Scene& sceneIn) {
 
   SimulationParams& p = world.params;
   p.spacing = Real(dx);
-  p.supportRadius = Real(2 * dx);  // physics.md decision 1
+  p.supportRadius = Real(2 * dx);  // docs/model.md
   p.smoothingLength = Real(dx);
   p.gravity = sim.gravity.cast<Real>();
   p.cfl = Real(sim.cfl);
@@ -161,7 +161,7 @@ World buildWorld(const Scene& sceneIn) {
                        std::to_string(dx) + "; expected a shape larger than the spacing, inside the domain");
   }
 
-  // Speed of sound: c = 10 v_max keeps the density error near 1 % (physics.md sec. 2.1).
+  // Speed of sound: c = 10 v_max keeps the density error near 1 % (docs/model.md).
   if (scene.simulation.speedOfSound <= 0) {
     if (scene.simulation.expectedMaxSpeed <= 0)
       scene.simulation.expectedMaxSpeed = estimateMaxSpeed(scene, world.particles);

@@ -107,7 +107,7 @@ void checkWallEscape(const World& world, Real dt) {
   throw SimulationError(s.str());
 }
 
-// Sand on the predicted velocities v* (physics.md sec. 4.4 and 7.1): the
+// Sand on the predicted velocities v* (docs/model.md): the
 // rigid test and frictional stress, then wall friction and stickiness, then
 // rigid clusters (which thus move with the summed wall forces). The rigid test
 // comes first so that the wall's braking of a block's bottom layer does not
@@ -126,7 +126,7 @@ void granularStages(World& world, Real dt) {
                        world.wallContacts.capacity);
 }
 
-// Water in sand (physics.md sec. 6 and 7.1 step 2): Darcy flow between sand
+// Water in sand (docs/model.md): Darcy flow between sand
 // particles, absorption of touching water, emission from oversaturated
 // surface sand; each followed by the saturation -> material laws.
 void porousStages(World& world, Real dt) {
@@ -161,7 +161,7 @@ Real chooseTimeStep(const World& world) {
   Real maxViscosity = 0;
   for (const auto& m : world.materials) maxViscosity = std::max(maxViscosity, m.kinematicViscosity);
   if (world.hasSand) {
-    // Mud viscosity is per particle; the porous diffusion has its own limit (physics.md sec. 6.3).
+    // Mud viscosity is per particle; the porous diffusion has its own limit (docs/model.md).
     for (const auto& m : world.materials)
       if (m.isSand) maxViscosity = std::max(maxViscosity, m.kinematicViscosity + m.law.mudViscosity / m.restDensity);
     dt = std::min(dt, porousTimeStepLimit(world.materials, darcyParams(p)));
@@ -170,7 +170,7 @@ Real chooseTimeStep(const World& world) {
   return dt;
 }
 
-// One time step, the stages in the order of physics.md sec. 7.1.
+// One time step, the stages in the order of docs/model.md
 void step(World& world, Real dt) {
   ParticleStore& ps = world.particles;
   const SimulationParams& p = world.params;

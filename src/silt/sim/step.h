@@ -22,7 +22,7 @@ Real chooseTimeStep(const World& world);
 
 // Neighbours; porous flow, absorption and emission; density and pressure;
 // forces; predicted velocity, then the sand stages on it; positions;
-// emitters and domain removal (physics.md sec. 7.1).
+// emitters and domain removal (docs/model.md).
 void step(World& world, Real dt);
 
 // "neighbours 40%, porous 5%, ..." for the stages that took any time.
