@@ -101,6 +101,7 @@ add_library(silt_visual STATIC
   src/silt/surface/grains.cpp
   src/silt/surface/surfaces.cpp
   src/silt/render/camera.cpp
+  src/silt/render/external_program.cpp
   src/silt/render/image.cpp
   src/silt/render/preview.cpp
   src/silt/render/povray.cpp

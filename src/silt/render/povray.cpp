@@ -1,5 +1,7 @@
 #include "silt/render/povray.h"
 
+#include "silt/render/external_program.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -129,10 +131,11 @@ std::string writePovScene(const Camera& camera, const Grains& grains, const Surf
 std::string runPovray(const std::string& dir, const std::string& name, const Camera& camera, bool antialias) {
   // POV-Ray's default I/O restrictions allow the working folder: run it there, with relative names.
   const std::string log = name + ".log";
-  const std::string command = "cd '" + dir + "' && povray +I" + name + ".pov +O" + name + ".png +FN +W" +
-                              std::to_string(camera.width) + " +H" + std::to_string(camera.height) + " -D -V " +
-                              (antialias ? "+A0.3 +AM2 +R2" : "-A") + " > " + log + " 2>&1";
-  const int status = std::system(command.c_str());
+  std::vector<std::string> argv{"povray", "+I" + name + ".pov", "+O" + name + ".png", "+FN",
+                                "+W" + std::to_string(camera.width), "+H" + std::to_string(camera.height), "-D", "-V"};
+  if (antialias) argv.insert(argv.end(), {"+A0.3", "+AM2", "+R2"});
+  else argv.push_back("-A");
+  const int status = runProgram(argv, {dir, log});
   const std::filesystem::path png = std::filesystem::path(dir) / (name + ".png");
   if (status == 0 && std::filesystem::exists(png)) {
     std::filesystem::remove(std::filesystem::path(dir) / log);
@@ -146,6 +149,6 @@ std::string runPovray(const std::string& dir, const std::string& name, const Cam
   return "povray failed (status " + std::to_string(status) + "): " + tail;
 }
 
-bool povrayAvailable() { return std::system("povray --version > /dev/null 2>&1") == 0 || std::system("command -v povray > /dev/null 2>&1") == 0; }
+bool povrayAvailable() { return programOnPath("povray"); }
 
 }  // namespace silt

@@ -1,5 +1,7 @@
 #include "silt/render/render_run.h"
 
+#include "silt/render/external_program.h"
+
 #include <omp.h>
 
 #include <algorithm>
@@ -237,17 +239,18 @@ int renderRun(const RenderOptions& options) {
     std::fprintf(stderr, "render: %zu frames in %s (%.2f s per frame)\n", frames.size(), out.string().c_str(),
                  (omp_get_wtime() - start) / double(frames.size()));
   if (options.video) {
-    if (std::system("command -v ffmpeg > /dev/null 2>&1") != 0)
+    if (!programOnPath("ffmpeg"))
       throw std::runtime_error("--video needs ffmpeg (Debian package ffmpeg; scripts/setup.sh installs it)");
     char fps[32];
     std::snprintf(fps, sizeof fps, "%g", v.scene.output.fps);
     // Frames k at k / fps: the video plays in simulated time.
-    const std::string command = "cd '" + out.string() + "' && ffmpeg -y -loglevel error -framerate " + fps +
-                                " -start_number " + std::to_string(frames.front().first) +
-                                " -i frame_%06d.png -frames:v " + std::to_string(frames.size()) +
-                                " -vf 'pad=ceil(iw/2)*2:ceil(ih/2)*2' -c:v libx264 -pix_fmt yuv420p video.tmp.mp4 "
-                                "&& mv video.tmp.mp4 video.mp4";
-    if (std::system(command.c_str()) != 0) throw std::runtime_error("ffmpeg failed to write " + (out / "video.mp4").string());
+    const std::vector<std::string> argv{"ffmpeg", "-y", "-loglevel", "error", "-framerate", fps, "-start_number",
+                                        std::to_string(frames.front().first), "-i", "frame_%06d.png", "-frames:v",
+                                        std::to_string(frames.size()), "-vf", "pad=ceil(iw/2)*2:ceil(ih/2)*2",
+                                        "-c:v", "libx264", "-pix_fmt", "yuv420p", "-f", "mp4", "video.tmp.mp4"};
+    if (runProgram(argv, {out.string(), ""}) != 0)
+      throw std::runtime_error("ffmpeg failed to write " + (out / "video.mp4").string());
+    fs::rename(out / "video.tmp.mp4", out / "video.mp4");  // whole, or not there
     if (!options.quiet) std::fprintf(stderr, "render: %s\n", (out / "video.mp4").string().c_str());
   }
   return 0;
