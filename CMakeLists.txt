@@ -51,6 +51,7 @@ configure_file(src/silt/version.h.in ${CMAKE_BINARY_DIR}/generated/silt/version.
 
 add_library(silt_core STATIC
   src/silt/core/neighbour_grid.cpp
+  src/silt/core/ply.cpp
   src/silt/fluid/density.cpp
   src/silt/fluid/tait.cpp
   src/silt/fluid/forces.cpp

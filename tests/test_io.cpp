@@ -9,6 +9,7 @@
 #include "silt/app/progress.h"
 #include "silt/boundary/mesh.h"
 #include "silt/boundary/sampling.h"
+#include "silt/core/ply.h"
 #include "silt/io/frame.h"
 #include "silt/scene/fill.h"
 #include "silt/sim/step.h"
@@ -205,4 +206,83 @@ TEST(Progress, RemainingTimeCountsOnlyWhatThisProcessSimulated) {
   EXPECT_NEAR(remainingSeconds(1.0, 0.0, 4.0, 10.0), 30.0, 1e-12);  // a fresh run: 1 s in 10 s, 3 s left
   EXPECT_TRUE(std::isnan(remainingSeconds(0.2, 0.2, 2.4, 1.0))) << "nothing done yet";
   EXPECT_EQ(remainingSeconds(2.4, 0.2, 2.4, 99.0), 0.0);
+}
+
+// The one PLY module: what it writes it reads back, value for value; it reads
+// ascii and big-endian too; a short or lying file is refused, not over-read.
+TEST(Ply, WritesAndReadsBackEveryTypeAndFaces) {
+  const std::vector<float> xyz{0, 1, 2, 3, 4, 5};
+  const std::vector<std::int32_t> id{7, -9};
+  const std::vector<std::uint8_t> rgb{10, 20, 30, 40, 50, 60};
+  const std::vector<std::array<std::uint32_t, 3>> triangles{{0, 1, 0}};
+  const std::string bytes = ply::encode(
+      {"made by a test"},
+      {{"vertex", 2,
+        {ply::column("x", ply::Type::Float32, xyz.data(), 0, 3), ply::column("y", ply::Type::Float32, xyz.data(), 1, 3),
+         ply::column("z", ply::Type::Float32, xyz.data(), 2, 3), ply::column("id", ply::Type::Int32, id.data()),
+         ply::column("green", ply::Type::UInt8, rgb.data(), 1, 3)},
+        nullptr},
+       {"face", 1, {}, &triangles}});
+  EXPECT_EQ(bytes.substr(0, bytes.find("end_header\n")),
+            "ply\nformat binary_little_endian 1.0\ncomment made by a test\nelement vertex 2\nproperty float x\n"
+            "property float y\nproperty float z\nproperty int id\nproperty uchar green\nelement face 1\n"
+            "property list uchar uint vertex_indices\n");
+  EXPECT_EQ(bytes.size(), bytes.find("end_header\n") + 11 + 2 * (3 * 4 + 4 + 1) + (1 + 12));
+  const ply::File f = ply::decode(bytes, "t.ply");
+  ASSERT_EQ(f.elements.size(), 2u);
+  EXPECT_EQ(f.comments, std::vector<std::string>{"made by a test"});
+  const ply::Element& v = *f.find("vertex");
+  EXPECT_EQ(v.find("y")->values, (std::vector<double>{1, 4}));
+  EXPECT_EQ(v.find("id")->values, (std::vector<double>{7, -9}));
+  EXPECT_EQ(v.find("green")->values, (std::vector<double>{20, 50}));
+  const ply::Property& faces = *f.find("face")->find("vertex_indices");
+  EXPECT_EQ(faces.values, (std::vector<double>{0, 1, 0}));
+  EXPECT_EQ(faces.rowStart, (std::vector<std::size_t>{0, 3}));
+  // An empty element with null columns writes a header alone.
+  const std::string empty = ply::encode({}, {{"vertex", 0, {ply::column("x", ply::Type::Float32, (const float*)nullptr)}, nullptr}});
+  EXPECT_EQ(ply::decode(empty, "e.ply").elements[0].count, 0u);
+}
+
+TEST(Ply, ReadsAsciiAndBigEndianAndRefusesBadFiles) {
+  const ply::File a = ply::decode("ply\nformat ascii 1.0\nelement vertex 2\nproperty double x\nproperty short y\n"
+                                  "end_header\n1.5 -3\n2.5e1 4\n",
+                                  "a.ply");
+  EXPECT_EQ(a.elements[0].find("x")->values, (std::vector<double>{1.5, 25}));
+  EXPECT_EQ(a.elements[0].find("y")->values, (std::vector<double>{-3, 4}));
+  std::string big = "ply\nformat binary_big_endian 1.0\nelement vertex 1\nproperty int n\nproperty float f\nend_header\n";
+  big += std::string("\x00\x00\x01\x02", 4);  // 258
+  big += std::string("\x3f\xc0\x00\x00", 4);  // 1.5f
+  const ply::File b = ply::decode(big, "b.ply");
+  EXPECT_EQ(b.elements[0].find("n")->values[0], 258);
+  EXPECT_EQ(b.elements[0].find("f")->values[0], 1.5);
+  auto refused = [](const std::string& bytes, const std::string& why) {
+    try {
+      ply::decode(bytes, "bad.ply");
+      ADD_FAILURE() << "accepted: " << why;
+    } catch (const ply::Error& e) {
+      EXPECT_NE(std::string(e.what()).find("bad.ply: "), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find(why), std::string::npos) << e.what();
+    }
+  };
+  refused("obj\n", "not a PLY file");
+  refused("ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\n", "no end_header");
+  refused("ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty float x\nend_header\n12345678", "ends early");
+  refused("ply\nformat binary_little_endian 1.0\nelement vertex 400000000\nproperty float x\nend_header\n1234", "more rows than data");
+  refused("ply\nformat ascii 1.0\nelement vertex 1\nproperty quad x\nend_header\n1\n", "unknown type");
+  refused("ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nend_header\nseven\n", "not a number");
+}
+
+// The one inside test, against a closed unit cube: inside, outside on each
+// side, and on a row through its vertices' coordinates.
+TEST(Mesh, InsideClosedMeshOfACube) {
+  const fs::path path = fs::temp_directory_path() / "silt_inside_cube.obj";
+  std::ofstream(path) << "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 0 0 1\nv 1 0 1\nv 1 1 1\nv 0 1 1\n"
+                         "f 1 4 3 2\nf 5 6 7 8\nf 1 2 6 5\nf 2 3 7 6\nf 3 4 8 7\nf 4 1 5 8\n";
+  const TriangleMesh cube = readMesh(path.string());
+  EXPECT_TRUE(insideClosedMesh(cube, Vec3d(0.5, 0.5, 0.5)));
+  EXPECT_TRUE(insideClosedMesh(cube, Vec3d(0.01, 0.5, 0.5)));
+  EXPECT_TRUE(insideClosedMesh(cube, Vec3d(0.5, 0.0, 0.0)));  // on an edge's line: nudged inside
+  for (const Vec3d& p : {Vec3d(-0.5, 0.5, 0.5), Vec3d(1.5, 0.5, 0.5), Vec3d(0.5, -0.5, 0.5), Vec3d(0.5, 1.5, 0.5),
+                         Vec3d(0.5, 0.5, -0.5), Vec3d(0.5, 0.5, 1.5)})
+    EXPECT_FALSE(insideClosedMesh(cube, p)) << p.transpose();
 }

@@ -8,6 +8,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "silt/boundary/mesh.h"
 #include "silt/io/frame.h"
 #include "silt/io/frame_reader.h"
 #include "silt/render/image.h"
@@ -195,4 +196,25 @@ TEST(Surfaces, RunWritesMeshesLevelSetsAndGrainsPerFrame) {
   EXPECT_EQ(frameColumn(frame, "saturation").size(), frame.count);
   EXPECT_THROW(decodePly("ply\nformat ascii 1.0\nend_header\n", "x.ply"), FrameReadError);
   EXPECT_THROW(decodePly(readBytes(dir / "particles_000000.ply").substr(0, 2000), "cut.ply"), FrameReadError);
+}
+
+// `silt surface` writes meshes the mesh reader takes back (one PLY module),
+// and `silt render --video` works in a folder whose name a shell would split:
+// POV-Ray and ffmpeg get an argument vector.
+TEST(Render, SurfacesReadBackAndAVideoInAFolderNamedWithAQuoteAndADollar) {
+  const fs::path dir = freshDir("it's a $folder");
+  // runSilt goes through a shell (the test's, not silt's): quote the name for it.
+  std::string quoted = "'";
+  for (char c : dir.string()) quoted += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  quoted += "'";
+  const test::CommandResult r =
+      test::runSilt("run " + test::sourcePath("tests/data/preview_block.json") + " -q --no-preview -o " + quoted +
+                    " --set output.surfaces=true --end 0.05");
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  const TriangleMesh water = readMesh((dir / "surface_water_000000.ply").string());
+  EXPECT_GT(water.triangles.size(), 100u);
+  const test::CommandResult video = test::runSilt("render " + quoted + " --video -q --width 64 --height 48");
+  ASSERT_EQ(video.exitCode, 0) << video.output;
+  EXPECT_GT(fs::file_size(dir / "render" / "video.mp4"), 100u);
+  EXPECT_FALSE(fs::exists(dir / "render" / "video.tmp.mp4"));
 }

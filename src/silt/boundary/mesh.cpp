@@ -1,5 +1,7 @@
 #include "silt/boundary/mesh.h"
 
+#include "silt/core/ply.h"
+
 #include <tiny_obj_loader.h>
 
 #include <algorithm>
@@ -30,108 +32,35 @@ TriangleMesh parseObj(const std::string& bytes, const std::string& path) {
   return mesh;
 }
 
-// Size in bytes of a PLY scalar type, 0 if unknown.
-int plyTypeSize(const std::string& t) {
-  if (t == "char" || t == "uchar" || t == "int8" || t == "uint8") return 1;
-  if (t == "short" || t == "ushort" || t == "int16" || t == "uint16") return 2;
-  if (t == "int" || t == "uint" || t == "float" || t == "int32" || t == "uint32" || t == "float32") return 4;
-  if (t == "double" || t == "float64") return 8;
-  return 0;
-}
-
-double readBinaryScalar(std::istream& in, const std::string& t, bool bigEndian, const std::string& path) {
-  unsigned char bytes[8];
-  const int n = plyTypeSize(t);
-  if (!in.read(reinterpret_cast<char*>(bytes), n)) throw MeshError(path + ": PLY data ends early");
-  if (bigEndian) std::reverse(bytes, bytes + n);
-  if (t == "char" || t == "int8") return double(*reinterpret_cast<std::int8_t*>(bytes));
-  if (t == "uchar" || t == "uint8") return double(bytes[0]);
-  if (t == "short" || t == "int16") { std::int16_t v; std::memcpy(&v, bytes, 2); return v; }
-  if (t == "ushort" || t == "uint16") { std::uint16_t v; std::memcpy(&v, bytes, 2); return v; }
-  if (t == "int" || t == "int32") { std::int32_t v; std::memcpy(&v, bytes, 4); return v; }
-  if (t == "uint" || t == "uint32") { std::uint32_t v; std::memcpy(&v, bytes, 4); return v; }
-  if (t == "float" || t == "float32") { float v; std::memcpy(&v, bytes, 4); return v; }
-  double v; std::memcpy(&v, bytes, 8); return v;
-}
-
-struct PlyProperty {
-  std::string name, type, countType;  // countType set for lists
-};
-struct PlyElement {
-  std::string name;
-  std::size_t count = 0;
-  std::vector<PlyProperty> properties;
-};
-
 TriangleMesh parsePly(const std::string& bytes, const std::string& path) {
-  std::istringstream in(bytes, std::ios::binary);
-  std::string line;
-  std::getline(in, line);
-  if (line.rfind("ply", 0) != 0) throw MeshError(path + ": not a PLY file (first line is not 'ply')");
-  std::string format;
-  std::vector<PlyElement> elements;
-  while (std::getline(in, line)) {
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    std::istringstream words(line);
-    std::string word;
-    words >> word;
-    if (word == "format") words >> format;
-    else if (word == "element") {
-      PlyElement e;
-      long long count = -1;
-      words >> e.name >> count;
-      if (count < 0 || count > 500000000) throw MeshError(path + ": PLY element '" + e.name + "' has a bad count");
-      e.count = std::size_t(count);
-      elements.push_back(e);
-    } else if (word == "property") {
-      if (elements.empty()) throw MeshError(path + ": PLY property before any element");
-      PlyProperty p;
-      std::string type;
-      words >> type;
-      if (type == "list") words >> p.countType >> p.type >> p.name;
-      else { p.type = type; words >> p.name; }
-      if (plyTypeSize(p.type) == 0 || (!p.countType.empty() && plyTypeSize(p.countType) == 0))
-        throw MeshError(path + ": PLY property '" + p.name + "' has an unknown type");
-      elements.back().properties.push_back(p);
-    } else if (word == "end_header") break;
+  ply::File file;
+  try {
+    file = ply::decode(bytes, path);
+  } catch (const ply::Error& e) {
+    throw MeshError(e.what());
   }
-  if (format != "ascii" && format != "binary_little_endian" && format != "binary_big_endian")
-    throw MeshError(path + ": PLY format '" + format + "' is not ascii or binary");
-  const bool ascii = format == "ascii", bigEndian = format == "binary_big_endian";
   TriangleMesh mesh;
-  auto scalar = [&](const std::string& type) -> double {
-    if (!ascii) return readBinaryScalar(in, type, bigEndian, path);
-    double v;
-    if (!(in >> v)) throw MeshError(path + ": PLY data ends early or is not a number");
-    return v;
-  };
-  for (const auto& e : elements) {
-    if (e.properties.empty()) continue;  // nothing to read (and no vertices from nothing)
-    for (std::size_t k = 0; k < e.count; ++k) {
-      Vec3d vertex(0, 0, 0);
-      for (const auto& p : e.properties) {
-        if (p.countType.empty()) {
-          const double v = scalar(p.type);
-          if (e.name == "vertex") {
-            if (p.name == "x") vertex[0] = v;
-            else if (p.name == "y") vertex[1] = v;
-            else if (p.name == "z") vertex[2] = v;
-          }
-        } else {
-          const double n = scalar(p.countType);
-          if (!(n >= 0 && n <= 1000)) throw MeshError(path + ": PLY list of bad length");  // NaN too
-          std::vector<int> ids(static_cast<std::size_t>(n));
-          for (auto& id : ids) {
-            const double value = scalar(p.type);
-            // Out-of-range indices are rejected by the caller; keep the conversion defined.
-            id = std::isfinite(value) && std::abs(value) < 2e9 ? int(value) : -1;
-          }
-          if (e.name == "face" && (p.name == "vertex_indices" || p.name == "vertex_index"))
-            for (std::size_t t = 1; t + 1 < ids.size(); ++t) mesh.triangles.push_back({ids[0], ids[t], ids[t + 1]});
-        }
+  if (const ply::Element* vertex = file.find("vertex")) {
+    const ply::Property* axis[3] = {vertex->find("x"), vertex->find("y"), vertex->find("z")};
+    mesh.vertices.assign(vertex->count, Vec3d(0, 0, 0));
+    for (int a = 0; a < 3; ++a)
+      if (axis[a] && !axis[a]->isList)
+        for (std::size_t k = 0; k < vertex->count; ++k) mesh.vertices[k][a] = axis[a]->values[k];
+  }
+  if (const ply::Element* face = file.find("face")) {
+    const ply::Property* ids = face->find("vertex_indices");
+    if (!ids) ids = face->find("vertex_index");
+    if (ids && ids->isList && face->count > 0)
+      for (std::size_t k = 0; k < face->count; ++k) {
+        // Polygons are fan-triangulated. Out-of-range indices are refused by
+        // parseMesh; keep the conversion defined.
+        auto index = [&](std::size_t i) {
+          const double value = ids->values[i];
+          return std::isfinite(value) && std::abs(value) < 2e9 ? int(value) : -1;
+        };
+        const std::size_t first = ids->rowStart[k], end = ids->rowStart[k + 1];
+        for (std::size_t t = first + 1; t + 1 < end; ++t) mesh.triangles.push_back({index(first), index(t), index(t + 1)});
       }
-      if (e.name == "vertex") mesh.vertices.push_back(vertex);
-    }
   }
   return mesh;
 }
@@ -170,6 +99,42 @@ TriangleMesh parseMesh(const std::string& bytes, const std::string& format, cons
   for (const auto& v : mesh.vertices)
     if (!v.allFinite()) throw MeshError(path + ": a vertex is not finite");
   return mesh;
+}
+
+namespace {
+// Where the line (y, z) = const crosses the triangle, if it does: a 2D
+// barycentric test in the (y, z) plane, then the x of the crossing.
+bool crossingX(const TriangleMesh& mesh, const std::array<int, 3>& t, double y, double z, double& x) {
+  const Vec3d &a = mesh.vertices[t[0]], &b = mesh.vertices[t[1]], &c = mesh.vertices[t[2]];
+  if (y < std::min({a[1], b[1], c[1]}) || y > std::max({a[1], b[1], c[1]}) || z < std::min({a[2], b[2], c[2]}) ||
+      z > std::max({a[2], b[2], c[2]}))
+    return false;
+  const double d = (b[1] - a[1]) * (c[2] - a[2]) - (c[1] - a[1]) * (b[2] - a[2]);
+  if (std::abs(d) < 1e-300) return false;
+  const double u = ((y - a[1]) * (c[2] - a[2]) - (c[1] - a[1]) * (z - a[2])) / d;
+  const double v = ((b[1] - a[1]) * (z - a[2]) - (y - a[1]) * (b[2] - a[2])) / d;
+  if (u < 0 || v < 0 || u + v > 1) return false;
+  x = a[0] + u * (b[0] - a[0]) + v * (c[0] - a[0]);
+  return true;
+}
+}  // namespace
+
+void crossingsAlongX(const TriangleMesh& mesh, double y, double z, std::vector<double>& xs) {
+  xs.clear();
+  double x;
+  for (const auto& t : mesh.triangles)
+    if (crossingX(mesh, t, y, z, x)) xs.push_back(x);
+  std::sort(xs.begin(), xs.end());
+}
+
+bool insideClosedMesh(const TriangleMesh& mesh, const Vec3d& p) {
+  const double size = (mesh.upperCorner() - mesh.lowerCorner()).norm();
+  const double y = p.y() + 1.234567e-7 * size, z = p.z() + 2.345678e-7 * size;
+  int beyond = 0;
+  double x;
+  for (const auto& t : mesh.triangles)
+    if (crossingX(mesh, t, y, z, x) && x > p.x()) ++beyond;
+  return beyond % 2 == 1;
 }
 
 void transformMesh(TriangleMesh& mesh, const Transform& transform) {

@@ -30,6 +30,16 @@ TriangleMesh readMesh(const std::string& path);
 // on anything malformed: no triangles, an index out of range, a non-finite vertex.
 TriangleMesh parseMesh(const std::string& bytes, const std::string& format, const std::string& path);
 
+// The x of every crossing of the line (y, z) = const with the mesh, sorted.
+// The one ray test: fills walk these crossings in pairs, and the inside test
+// counts them. Callers keep the line off edges and vertices by nudging y and z
+// by an irrational fraction of their scale.
+void crossingsAlongX(const TriangleMesh& mesh, double y, double z, std::vector<double>& xs);
+
+// Inside a closed mesh: an odd number of crossings on the +x ray from p
+// (nudged off edges by 1e-7 of the mesh's size).
+bool insideClosedMesh(const TriangleMesh& mesh, const Vec3d& p);
+
 // Applies a scene transform to every vertex.
 void transformMesh(TriangleMesh& mesh, const Transform& transform);
 

@@ -14,28 +14,6 @@ namespace {
 constexpr Real kLayerDepth = 1.5;      // in dx: past a one-layer wall (mesh, sphere, plane)
 constexpr Real kContainerDepth = 2.0;  // in dx: past a box container's two layers
 
-// Odd crossings of a ray from p: inside a closed mesh. The direction is
-// skewed so that the ray rarely meets an edge or a vertex exactly.
-bool insideClosedMesh(const TriangleMesh& mesh, const Vec3d& p) {
-  const Vec3d dir = Vec3d(1, 0.0013, 0.00071).normalized();
-  int hits = 0;
-  for (const auto& t : mesh.triangles) {
-    const Vec3d &a = mesh.vertices[t[0]], &b = mesh.vertices[t[1]], &c = mesh.vertices[t[2]];
-    // Moller & Trumbore 1997.
-    const Vec3d e1 = b - a, e2 = c - a, q = dir.cross(e2);
-    const double det = e1.dot(q);
-    if (std::abs(det) < 1e-300) continue;
-    const Vec3d s = p - a;
-    const double u = s.dot(q) / det;
-    if (u < 0 || u > 1) continue;
-    const Vec3d r = s.cross(e1);
-    const double v = dir.dot(r) / det;
-    if (v < 0 || u + v > 1) continue;
-    if (e2.dot(r) / det > 0) ++hits;
-  }
-  return hits % 2 == 1;
-}
-
 bool isClosed(const TriangleMesh& mesh) {
   std::map<std::pair<int, int>, int> edges;
   for (const auto& t : mesh.triangles)

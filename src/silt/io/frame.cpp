@@ -1,5 +1,7 @@
 #include "silt/io/frame.h"
 
+#include "silt/core/ply.h"
+
 #include "silt/io/binary.h"
 
 #include <algorithm>
@@ -55,32 +57,23 @@ Frame collectFrame(const World& world, int index) {
 }
 
 std::string encodePly(const Frame& f) {
-  std::ostringstream header;
-  header << "ply\nformat binary_little_endian 1.0\ncomment silt frame " << f.index << " time " << f.time
-         << "\nelement vertex " << f.count << "\nproperty float x\nproperty float y\nproperty float z\n";
+  std::ostringstream comment;
+  comment << "silt frame " << f.index << " time " << f.time;
+  ply::ElementToWrite vertex{"vertex", f.count, {}, nullptr};
+  const char* axes[3] = {"x", "y", "z"};
+  for (int c = 0; c < 3; ++c) vertex.columns.push_back(ply::column(axes[c], ply::Type::Float32, f.position.data(), c, 3));
   for (const auto& a : f.attributes) {
-    const char* type = a.type == FrameAttribute::Type::Float32 ? "float" : "int";
-    if (a.name == "velocity")
-      header << "property float vx\nproperty float vy\nproperty float vz\n";
-    else if (a.components == 1)
-      header << "property " << type << " " << a.name << "\n";
-    else
-      for (int c = 0; c < a.components; ++c) header << "property " << type << " " << a.name << "_" << c << "\n";
+    const bool isFloat = a.type == FrameAttribute::Type::Float32;
+    for (int c = 0; c < a.components; ++c) {
+      // velocity as vx vy vz, other vectors as name_0 name_1 ...
+      const std::string name = a.name == "velocity" ? std::string("v") + axes[c]
+                               : a.components == 1  ? a.name
+                                                    : a.name + "_" + std::to_string(c);
+      vertex.columns.push_back(isFloat ? ply::column(name, ply::Type::Float32, a.floats.data(), c, a.components)
+                                       : ply::column(name, ply::Type::Int32, a.ints.data(), c, a.components));
+    }
   }
-  header << "end_header\n";
-  std::string out = header.str();
-  std::size_t rowBytes = 12;
-  for (const auto& a : f.attributes) rowBytes += 4 * a.components;
-  out.reserve(out.size() + rowBytes * f.count);
-  for (std::size_t k = 0; k < f.count; ++k) {
-    for (int c = 0; c < 3; ++c) appendRaw(out, f.position[3 * k + c]);
-    for (const auto& a : f.attributes)
-      for (int c = 0; c < a.components; ++c) {
-        if (a.type == FrameAttribute::Type::Float32) appendRaw(out, a.floats[a.components * k + c]);
-        else appendRaw(out, a.ints[a.components * k + c]);
-      }
-  }
-  return out;
+  return ply::encode({comment.str()}, {vertex});
 }
 
 std::string encodeVtu(const Frame& f) {

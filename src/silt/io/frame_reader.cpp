@@ -1,5 +1,7 @@
 #include "silt/io/frame_reader.h"
 
+#include "silt/core/ply.h"
+
 #include <algorithm>
 #include <cstring>
 #include <filesystem>
@@ -13,77 +15,53 @@ Frame decodePly(const std::string& bytes, const std::string& path) {
   auto fail = [&](const std::string& why) -> FrameReadError {
     return FrameReadError(path + ": not a silt frame: " + why);
   };
-  const std::size_t end = bytes.find("end_header\n");
-  if (bytes.rfind("ply\n", 0) != 0 || end == std::string::npos) throw fail("no PLY header");
-  std::istringstream header(bytes.substr(0, end));
-  Frame f;
-  struct Property {
-    std::string name;
-    bool isFloat;
-  };
-  std::vector<Property> properties;
-  bool binary = false, sawVertex = false;
-  for (std::string line; std::getline(header, line);) {
-    std::istringstream words(line);
-    std::string first;
-    words >> first;
-    if (first == "format") {
-      std::string format;
-      words >> format;
-      binary = format == "binary_little_endian";
-    } else if (first == "comment") {
-      std::string silt, word;
-      words >> silt >> word;
-      if (silt == "silt" && word == "frame") words >> f.index >> word >> f.time;
-    } else if (first == "element") {
-      std::string name;
-      words >> name >> f.count;
-      if (name != "vertex" || sawVertex) throw fail("expected one element, vertex");
-      sawVertex = true;
-    } else if (first == "property") {
-      std::string type, name;
-      words >> type >> name;
-      if (type != "float" && type != "int") throw fail("property " + name + " of type " + type);
-      properties.push_back({name, type == "float"});
-    }
+  ply::File file;
+  try {
+    file = ply::decode(bytes, path);
+  } catch (const ply::Error& e) {
+    const std::string what = e.what();
+    throw fail(what.rfind(path + ": ", 0) == 0 ? what.substr(path.size() + 2) : what);
   }
-  if (!binary) throw fail("expected format binary_little_endian");
+  if (file.format != "binary_little_endian") throw fail("expected format binary_little_endian");
+  if (file.elements.size() != 1 || file.elements[0].name != "vertex") throw fail("expected one element, vertex");
+  const ply::Element& vertex = file.elements[0];
+  const auto& properties = vertex.properties;
+  for (const auto& p : properties)
+    if (p.isList || (p.type != ply::Type::Float32 && p.type != ply::Type::Int32))
+      throw fail("property " + p.name + " of type " + (p.isList ? "list" : ply::nameOf(p.type)));
   if (properties.size() < 3 || properties[0].name != "x" || properties[1].name != "y" || properties[2].name != "z")
     throw fail("expected x y z first");
-  const std::size_t row = 4 * properties.size(), start = end + std::strlen("end_header\n");
-  if (f.count > (bytes.size() - start) / std::max<std::size_t>(row, 1) || bytes.size() - start != row * f.count)
-    throw fail("the file is " + std::to_string(bytes.size()) + " bytes; its header says " +
-               std::to_string(start + row * f.count));
+  Frame f;
+  for (const auto& c : file.comments) {
+    std::istringstream words(c);
+    std::string silt, word;
+    words >> silt >> word;
+    if (silt == "silt" && word == "frame") words >> f.index >> word >> f.time;
+  }
+  f.count = vertex.count;
   f.position.resize(3 * f.count);
+  for (int a = 0; a < 3; ++a)
+    for (std::size_t k = 0; k < f.count; ++k) f.position[3 * k + a] = float(properties[a].values[k]);
   // Columns: velocity gathers vx vy vz; every other property is its own column.
-  std::vector<std::pair<int, int>> target(properties.size(), {-1, 0});  // attribute, component
   for (std::size_t p = 3; p < properties.size(); ++p) {
     const std::string& name = properties[p].name;
+    const std::vector<double>& values = properties[p].values;
     if (name == "vx" || name == "vy" || name == "vz") {
       auto it = std::find_if(f.attributes.begin(), f.attributes.end(), [](const auto& a) { return a.name == "velocity"; });
       if (it == f.attributes.end()) {
         f.attributes.push_back({"velocity", 3, FrameAttribute::Type::Float32, std::vector<float>(3 * f.count), {}});
         it = f.attributes.end() - 1;
       }
-      target[p] = {int(it - f.attributes.begin()), name[1] - 'x'};
+      const int component = name[1] - 'x';
+      for (std::size_t k = 0; k < f.count; ++k) it->floats[3 * k + component] = float(values[k]);
+    } else if (properties[p].type == ply::Type::Float32) {
+      f.attributes.push_back({name, 1, FrameAttribute::Type::Float32, std::vector<float>(values.begin(), values.end()), {}});
     } else {
-      FrameAttribute a{name, 1, properties[p].isFloat ? FrameAttribute::Type::Float32 : FrameAttribute::Type::Int32, {}, {}};
-      if (properties[p].isFloat) a.floats.resize(f.count); else a.ints.resize(f.count);
+      FrameAttribute a{name, 1, FrameAttribute::Type::Int32, {}, std::vector<std::int32_t>(f.count)};
+      for (std::size_t k = 0; k < f.count; ++k) a.ints[k] = std::int32_t(values[k]);
       f.attributes.push_back(std::move(a));
-      target[p] = {int(f.attributes.size() - 1), 0};
     }
   }
-  const char* data = bytes.data() + start;
-  for (std::size_t k = 0; k < f.count; ++k)
-    for (std::size_t p = 0; p < properties.size(); ++p, data += 4) {
-      if (p < 3) {
-        std::memcpy(&f.position[3 * k + p], data, 4);
-        continue;
-      }
-      FrameAttribute& a = f.attributes[target[p].first];
-      if (a.type == FrameAttribute::Type::Float32) std::memcpy(&a.floats[a.components * k + target[p].second], data, 4);
-      else std::memcpy(&a.ints[k], data, 4);
-    }
   return f;
 }
 

@@ -42,21 +42,7 @@ std::vector<Vec3d> fillMesh(const TriangleMesh& mesh, double spacing) {
       // Offset by a irrational fraction so rays rarely hit edges or vertices exactly.
       const double y = lo[1] + (j + 0.5) * spacing + 1.234567e-7 * spacing;
       const double z = lo[2] + (k + 0.5) * spacing + 2.345678e-7 * spacing;
-      crossings.clear();
-      for (const auto& t : mesh.triangles) {
-        const Vec3d &a = mesh.vertices[t[0]], &b = mesh.vertices[t[1]], &c = mesh.vertices[t[2]];
-        if (y < std::min({a[1], b[1], c[1]}) || y > std::max({a[1], b[1], c[1]}) ||
-            z < std::min({a[2], b[2], c[2]}) || z > std::max({a[2], b[2], c[2]}))
-          continue;
-        // 2D barycentric test in the (y, z) plane, then the x of the crossing.
-        const double d = (b[1] - a[1]) * (c[2] - a[2]) - (c[1] - a[1]) * (b[2] - a[2]);
-        if (std::abs(d) < 1e-300) continue;
-        const double u = ((y - a[1]) * (c[2] - a[2]) - (c[1] - a[1]) * (z - a[2])) / d;
-        const double v = ((b[1] - a[1]) * (z - a[2]) - (y - a[1]) * (b[2] - a[2])) / d;
-        if (u < 0 || v < 0 || u + v > 1) continue;
-        crossings.push_back(a[0] + u * (b[0] - a[0]) + v * (c[0] - a[0]));
-      }
-      std::sort(crossings.begin(), crossings.end());
+      crossingsAlongX(mesh, y, z, crossings);
       for (std::size_t c = 0; c + 1 < crossings.size(); c += 2) {
         const double x0 = crossings[c], x1 = crossings[c + 1];
         const int i0 = int(std::ceil((x0 - lo[0]) / spacing - 0.5)), i1 = int(std::floor((x1 - lo[0]) / spacing - 0.5));

@@ -1,5 +1,7 @@
 #include "silt/surface/grains.h"
 
+#include "silt/core/ply.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstring>
@@ -74,20 +76,21 @@ Grains makeGrains(const Frame& frame, const std::vector<bool>& isSand, double sp
 }
 
 std::string encodeGrainsPly(const Grains& g) {
-  std::ostringstream header;
-  header << "ply\nformat binary_little_endian 1.0\ncomment silt sand grains\nelement vertex " << g.size()
-         << "\nproperty float x\nproperty float y\nproperty float z\nproperty float radius\nproperty float pscale\n"
-            "property float saturation\nproperty uchar red\nproperty uchar green\nproperty uchar blue\nend_header\n";
-  std::string out = header.str();
-  out.reserve(out.size() + 27 * g.size());
-  for (std::size_t k = 0; k < g.size(); ++k) {
-    for (float x : g.position[k]) appendRaw(out, x);
-    appendRaw(out, g.radius[k]);
-    appendRaw(out, g.radius[k]);
-    appendRaw(out, g.saturation[k]);
-    for (std::uint8_t c : g.colour[k]) appendRaw(out, c);
-  }
-  return out;
+  const std::size_t n = g.size();
+  static_assert(sizeof(g.position[0]) == 3 * sizeof(float) && sizeof(g.colour[0]) == 3);
+  const float* xyz = reinterpret_cast<const float*>(g.position.data());
+  const std::uint8_t* rgb = reinterpret_cast<const std::uint8_t*>(g.colour.data());
+  const ply::ElementToWrite vertex{
+      "vertex", n,
+      {ply::column("x", ply::Type::Float32, xyz, 0, 3), ply::column("y", ply::Type::Float32, xyz, 1, 3),
+       ply::column("z", ply::Type::Float32, xyz, 2, 3), ply::column("radius", ply::Type::Float32, g.radius.data()),
+       // pscale: the radius again, under the name Houdini's instancing reads.
+       ply::column("pscale", ply::Type::Float32, g.radius.data()),
+       ply::column("saturation", ply::Type::Float32, g.saturation.data()),
+       ply::column("red", ply::Type::UInt8, rgb, 0, 3), ply::column("green", ply::Type::UInt8, rgb, 1, 3),
+       ply::column("blue", ply::Type::UInt8, rgb, 2, 3)},
+      nullptr};
+  return ply::encode({"silt sand grains"}, {vertex});
 }
 
 }  // namespace silt

@@ -1,5 +1,7 @@
 #include "silt/surface/surfaces.h"
 
+#include "silt/core/ply.h"
+
 #include <openvdb/openvdb.h>
 #include <openvdb/tools/Filter.h>
 #include <openvdb/tools/MeshToVolume.h>
@@ -188,25 +190,24 @@ Surfaces buildSurfaces(const Frame& frame, const std::vector<bool>& isSand, int 
 
 std::string encodeMeshPly(const SurfaceMesh& m) {
   const bool withSaturation = m.saturation.size() == m.vertices.size() && !m.vertices.empty();
-  std::ostringstream header;
-  header << "ply\nformat binary_little_endian 1.0\ncomment silt surface\nelement vertex " << m.vertices.size()
-         << "\nproperty float x\nproperty float y\nproperty float z\n"
-         << (withSaturation ? "property float saturation\nproperty uchar red\nproperty uchar green\nproperty uchar blue\n" : "")
-         << "element face " << m.triangles.size() << "\nproperty list uchar uint vertex_indices\nend_header\n";
-  std::string out = header.str();
-  for (std::size_t v = 0; v < m.vertices.size(); ++v) {
-    for (float x : m.vertices[v]) appendRaw(out, x);
-    if (withSaturation) {
-      appendRaw(out, m.saturation[v]);
-      const std::array<float, 3> c = sandColour(m.saturation[v]);
-      for (float x : c) appendRaw(out, std::uint8_t(255 * x + 0.5f));
+  ply::ElementToWrite vertex{"vertex", m.vertices.size(), {}, nullptr};
+  static_assert(sizeof(m.vertices[0]) == 3 * sizeof(float));
+  const float* xyz = reinterpret_cast<const float*>(m.vertices.data());
+  vertex.columns = {ply::column("x", ply::Type::Float32, xyz, 0, 3), ply::column("y", ply::Type::Float32, xyz, 1, 3),
+                    ply::column("z", ply::Type::Float32, xyz, 2, 3)};
+  std::vector<std::array<std::uint8_t, 3>> rgb;
+  if (withSaturation) {
+    for (float s : m.saturation) {
+      const std::array<float, 3> c = sandColour(s);
+      rgb.push_back({std::uint8_t(255 * c[0] + 0.5f), std::uint8_t(255 * c[1] + 0.5f), std::uint8_t(255 * c[2] + 0.5f)});
     }
+    vertex.columns.push_back(ply::column("saturation", ply::Type::Float32, m.saturation.data()));
+    const char* names[3] = {"red", "green", "blue"};
+    const std::uint8_t* bytes = reinterpret_cast<const std::uint8_t*>(rgb.data());
+    for (int c = 0; c < 3; ++c) vertex.columns.push_back(ply::column(names[c], ply::Type::UInt8, bytes, c, 3));
   }
-  for (const auto& t : m.triangles) {
-    appendRaw(out, std::uint8_t(3));
-    for (std::uint32_t i : t) appendRaw(out, i);
-  }
-  return out;
+  const ply::ElementToWrite face{"face", m.triangles.size(), {}, &m.triangles};
+  return ply::encode({"silt surface"}, {vertex, face});
 }
 
 std::string encodeMeshObj(const SurfaceMesh& m) {
