@@ -12,4 +12,8 @@ fi
 rm -rf "$work"
 "$silt" run "$here/../../scenes/first_run.json" -o "$work/run" -q --no-preview --threads 2 \
   --set simulation.particleSpacing=0.0075 --set simulation.endTime=0.4 --set output.fps=10
-blender -b --factory-startup --python-exit-code 1 --python "$here/test_blender_import.py" -- "$work/run" "$work/render.png"
+# The last frame's water as a surface mesh; the others stay points.
+"$silt" surface "$work/run" --frames last -q
+# A run whose boundaries are a mesh and a sphere.
+"$silt" run "$here/../data/mesh_container.json" -o "$work/mesh_run" -q --no-preview --threads 2 --end 0.1
+blender -b --factory-startup --python-exit-code 1 --python "$here/test_blender_import.py" -- "$work/run" "$work/render.png" "$work/mesh_run"

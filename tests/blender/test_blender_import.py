@@ -1,15 +1,17 @@
-"""Run inside Blender: blender -b --factory-startup --python-exit-code 1 --python THIS -- RUN_DIR OUT.png
+"""Run inside Blender: blender -b --factory-startup --python-exit-code 1 --python THIS -- RUN_DIR OUT.png MESH_RUN_DIR
 
 Imports a silt run with tools/blender/silt_blender.py, checks the frame range and the objects,
 renders the last frame small with Cycles on the CPU, and checks that the picture shows sand
-and water: enough pixels of each colour, by their hue.
+and water: enough pixels of each colour, by their hue. RUN_DIR's last frame has a water surface
+mesh (`silt surface`), its other frames none. Then imports MESH_RUN_DIR, whose boundaries are a
+mesh and a sphere, and checks where they are.
 """
 import os
 import sys
 
 import bpy
 
-run_dir, picture = sys.argv[sys.argv.index("--") + 1:][:2]
+run_dir, picture, mesh_run_dir = sys.argv[sys.argv.index("--") + 1:][:3]
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "tools", "blender"))
 import silt_blender  # noqa: E402
 
@@ -31,6 +33,7 @@ check(result["frames"] == (frames[0] + 1, frames[-1] + 1), f"frame range {result
 check((scene.frame_start, scene.frame_end) == result["frames"], "the scene's frame range")
 check(result["objects"]["sand"] == len(frames), f"one sand object per frame ({result['objects']['sand']})")
 check(result["objects"]["water"] + result["objects"]["water_surface"] == len(frames), "one water object per frame")
+check(result["objects"]["water_surface"] == 1, "the last frame's water as its surface mesh")
 check(result["objects"]["boundary"] >= 1, "the boundaries")
 check(scene.camera is not None, "a camera")
 
@@ -38,7 +41,9 @@ check(scene.camera is not None, "a camera")
 scene.frame_set(scene.frame_end)
 last = frames[-1]
 visible = sorted(o.name for o in bpy.data.objects if o.name.startswith(("silt_sand_", "silt_water")) and not o.hide_render)
-check(visible == sorted([f"silt_sand_{last:06d}", f"silt_water_{last:06d}"]), f"visible at the last frame: {visible}")
+check(visible == sorted([f"silt_sand_{last:06d}", f"silt_water_surface_{last:06d}"]), f"visible at the last frame: {visible}")
+surface = bpy.data.objects[f"silt_water_surface_{last:06d}"]
+check(len(surface.data.polygons) > 100, f"the surface mesh has its triangles ({len(surface.data.polygons)})")
 
 scene.render.engine = "CYCLES"
 scene.cycles.device = "CPU"
@@ -63,5 +68,17 @@ print(f"pixels: {n}, sand-coloured {sand}, water-coloured {water}")
 # Each of the two fills at least 1 % of a picture framed on them.
 check(sand > 0.01 * n, f"sand is seen ({sand} pixels)")
 check(water > 0.01 * n, f"water is seen ({water} pixels)")
+
+# Mesh and sphere boundaries, where the scene puts them (silt's (x, y, z) is Blender's (x, -z, y)).
+bpy.ops.wm.read_factory_settings(use_empty=True)
+meshes = silt_blender.import_run(mesh_run_dir)
+check(meshes["objects"]["boundary"] == 2, f"a mesh and a sphere boundary ({meshes['objects']['boundary']})")
+bpy.context.view_layer.update()
+for name, centre, half in (("silt_boundary_0", (0.0, 0.0, 0.0), 0.1), ("silt_boundary_1", (0.05, 0.0, -0.1), 0.03)):
+    corners = [bpy.data.objects[name].matrix_world @ v.co for v in bpy.data.objects[name].data.vertices]
+    lo = [min(c[a] for c in corners) for a in range(3)]
+    hi = [max(c[a] for c in corners) for a in range(3)]
+    ok = all(abs((lo[a] + hi[a]) / 2 - centre[a]) < 1e-3 and abs((hi[a] - lo[a]) / 2 - half) < 1e-3 for a in range(3))
+    check(ok, f"{name} spans {lo} to {hi}: centre {centre}, half-size {half}")
 if failures:
     sys.exit(1)

@@ -196,13 +196,22 @@ def _camera(scene_json, bounds, parent, collection, aspect):
     if spec:
         position, look_at, fov = Vector(spec["position"]), Vector(spec["lookAt"]), spec.get("fov", 40.0)
     else:
+        # As silt's preview frames (render/camera.cpp): from the front, right and above, as close as
+        # the eight corners of the framed box allow with a 6 % margin.
         lo, hi = Vector(bounds[0]), Vector(bounds[1])
         look_at = (lo + hi) / 2
-        direction = Vector((0.45, 0.55, 1.0)).normalized()
-        radius = max((hi - lo).length / 2, 1e-6)
-        half = math.radians(fov) / 2
-        half = min(half, math.atan(math.tan(half) * aspect))
-        position = look_at + direction * (radius / math.sin(half))
+        towards_camera = Vector((0.45, 0.55, 1.0)).normalized()
+        right = (-towards_camera).cross(Vector((0, 1, 0))).normalized()
+        up = right.cross(-towards_camera)
+        tan_v = 0.94 * math.tan(math.radians(fov) / 2)
+        tan_h = tan_v * aspect
+        distance = 1e-6
+        for k in range(8):
+            corner = Vector((hi[0] if k & 1 else lo[0], hi[1] if k & 2 else lo[1], hi[2] if k & 4 else lo[2]))
+            r = corner - look_at
+            along = r.dot(towards_camera)
+            distance = max(distance, abs(r.dot(right)) / tan_h + along, abs(r.dot(up)) / tan_v + along)
+        position = look_at + towards_camera * distance
     data = bpy.data.cameras.new("silt_camera")
     data.sensor_fit = "VERTICAL"
     data.angle_y = math.radians(fov)
