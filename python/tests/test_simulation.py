@@ -126,3 +126,13 @@ def test_a_checkpoint_resumes_to_the_cli_frames(cli_run, tmp_path):
         assert (run_dir / name).read_bytes() == (cli_run / name).read_bytes(), name
     with pytest.raises(silt.SceneError, match="run.json"):
         silt.Simulation.resume(str(tmp_path / "no_run_here"))
+
+
+def test_run_after_advancing_by_hand_writes_only_the_frames_ahead(cli_run, tmp_path):
+    sim = small_simulation()
+    sim.advance_to(2 / 30)
+    summary = sim.run(str(tmp_path), preview=False)
+    assert summary["finished"] and summary["last_frame"] == 3
+    assert not (tmp_path / "particles_000001.ply").exists()
+    for name in FRAME_FILES[2:]:
+        assert (tmp_path / name).read_bytes() == (cli_run / name).read_bytes(), name

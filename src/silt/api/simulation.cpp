@@ -2,6 +2,7 @@
 
 #include <omp.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <optional>
@@ -76,6 +77,9 @@ RunSummary Simulation::run(const std::string& dir, const RunOptions& options) {
   RunSummary summary;
   summary.checkpointPath = dir + "/checkpoint.silt";
   const FrameSchedule frames = schedule();
+  // A simulation advanced by hand before its first run writes the frames from
+  // the first frame time not yet passed.
+  if (!resumed_) nextFrame_ = std::max(nextFrame_, int(std::ceil(world_.time * frames.fps - 1e-9)));
   const int checkpointEvery = world_.scene.output.checkpointEvery;
   OutputDirectory out(dir, world_.scene.output.formats, resumed_ ? nextFrame_ : 0, frames.fps);
   if (!resumed_) out.writeRunInfo(world_, threads());

@@ -87,7 +87,8 @@ class Simulation {
   void writeCheckpoint(const std::string& path) const;
 
   // The `silt run` use case: writes dir/run.json (unless resumed), every frame
-  // from nextFrame() to the end with stats.jsonl, checkpoints every
+  // from nextFrame() (or from the first frame time not yet passed, for a
+  // simulation advanced by hand) to the end with stats.jsonl, checkpoints every
   // output.checkpointEvery frames, surfaces when the scene asks, and
   // preview.png at the end. Stopped by options.stop, it writes
   // dir/checkpoint.silt and returns finished = false. Throws SimulationError
