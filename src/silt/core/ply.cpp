@@ -214,9 +214,12 @@ File decode(const std::string& bytes, const std::string& path) {
   Reader in(bytes, at, ascii, file.format == "binary_big_endian", path);
   for (auto& e : file.elements) {
     if (e.properties.empty()) continue;  // nothing to read
-    // Each row takes at least a byte (binary) or a character (ascii): a count
-    // beyond the data is refused before anything is allocated for it.
-    if (e.count > in.remaining()) throw Error(path + ": PLY element '" + e.name + "' has more rows than data");
+    // Each value takes at least its size (binary) or a character (ascii): a
+    // count beyond the data is refused before anything is allocated for it.
+    std::size_t rowBytes = 0;
+    for (const auto& p : e.properties) rowBytes += ascii ? 1 : std::size_t(sizeOf(p.isList ? p.countType : p.type));
+    if (e.count > in.remaining() / rowBytes)
+      throw Error(path + ": PLY element '" + e.name + "' has more rows than data");
     for (auto& p : e.properties) {
       if (p.isList) p.rowStart.reserve(e.count + 1);
       else p.values.reserve(e.count);
