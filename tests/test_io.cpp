@@ -266,7 +266,11 @@ TEST(Ply, ReadsAsciiAndBigEndianAndRefusesBadFiles) {
   };
   refused("obj\n", "not a PLY file");
   refused("ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\n", "no end_header");
-  refused("ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty float x\nend_header\n12345678", "ends early");
+  refused("ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty float x\nend_header\n12345678",
+          "more rows than data");  // 3 rows of 4 bytes in 8
+  refused(std::string("ply\nformat binary_little_endian 1.0\nelement face 1\nproperty list uchar int vertex_indices\n"
+                      "end_header\n\x03") + "1234",
+          "ends early");  // a list of three ints with one there
   refused("ply\nformat binary_little_endian 1.0\nelement vertex 400000000\nproperty float x\nend_header\n1234", "more rows than data");
   refused("ply\nformat ascii 1.0\nelement vertex 1\nproperty quad x\nend_header\n1\n", "unknown type");
   refused("ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nend_header\nseven\n", "not a number");
