@@ -196,6 +196,7 @@ TEST(Surfaces, RunWritesMeshesLevelSetsAndGrainsPerFrame) {
   EXPECT_EQ(frameColumn(frame, "saturation").size(), frame.count);
   EXPECT_THROW(decodePly("ply\nformat ascii 1.0\nend_header\n", "x.ply"), FrameReadError);
   EXPECT_THROW(decodePly(readBytes(dir / "particles_000000.ply").substr(0, 2000), "cut.ply"), FrameReadError);
+  EXPECT_THROW(decodePly(readBytes(dir / "particles_000000.ply") + "tail", "long.ply"), FrameReadError);
 }
 
 // `silt surface` writes meshes the mesh reader takes back (one PLY module),

@@ -31,6 +31,10 @@ Frame decodePly(const std::string& bytes, const std::string& path) {
       throw fail("property " + p.name + " of type " + (p.isList ? "list" : ply::nameOf(p.type)));
   if (properties.size() < 3 || properties[0].name != "x" || properties[1].name != "y" || properties[2].name != "z")
     throw fail("expected x y z first");
+  // Nothing after the rows either: a frame is exactly its header and its rows.
+  const std::size_t expected = bytes.find("end_header\n") + std::strlen("end_header\n") + 4 * properties.size() * vertex.count;
+  if (bytes.size() != expected)
+    throw fail("the file is " + std::to_string(bytes.size()) + " bytes; its header says " + std::to_string(expected));
   Frame f;
   for (const auto& c : file.comments) {
     std::istringstream words(c);

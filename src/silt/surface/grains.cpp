@@ -7,7 +7,6 @@
 #include <cstring>
 #include <sstream>
 
-#include "silt/io/binary.h"
 #include "silt/io/frame_reader.h"
 
 namespace silt {

@@ -18,7 +18,6 @@
 
 #include "silt/core/kernel.h"
 #include "silt/core/neighbour_grid.h"
-#include "silt/io/binary.h"
 #include "silt/io/frame_reader.h"
 #include "silt/surface/grains.h"
 
