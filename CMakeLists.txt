@@ -54,7 +54,11 @@ add_library(silt_core STATIC
   src/silt/core/ply.cpp
   src/silt/fluid/density.cpp
   src/silt/fluid/tait.cpp
-  src/silt/fluid/forces.cpp
+  src/silt/fluid/non_pressure_forces.cpp
+  src/silt/fluid/wcsph.cpp
+  src/silt/fluid/dfsph.cpp
+  src/silt/fluid/pressure_solver.cpp
+  src/silt/fluid/hydrostatic_start.cpp
   src/silt/fluid/xsph.cpp
   src/silt/boundary/boundary_particles.cpp
   src/silt/boundary/mesh.cpp

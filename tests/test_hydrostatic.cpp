@@ -10,7 +10,8 @@
 #include <cmath>
 
 #include "silt/fluid/density.h"
-#include "silt/fluid/forces.h"
+#include "silt/fluid/non_pressure_forces.h"
+#include "silt/fluid/wcsph.h"
 #include "silt/fluid/tait.h"
 #include "silt/sim/step.h"
 #include "test_support.h"
@@ -97,8 +98,9 @@ PressurePass pressurePass(std::size_t light, double fraction) {
   findNeighbours(w.boundary.grid, ps.position, p.supportRadius, w.boundaryNeighbours);
   computeDensity(ps, w.fluidNeighbours, w.boundary, w.boundaryNeighbours, w.kernel, w.materials);
   computePressure(ps, w.materials);
-  computeFluidAccelerations(ps, w.fluidNeighbours, w.boundary, w.boundaryNeighbours, w.kernel, w.materials,
-                            {p.gravity, p.smoothingLength, p.speedOfSound, p.artificialViscosity});
+  computeNonPressureAccelerations(ps, w.fluidNeighbours, w.boundary, w.boundaryNeighbours, w.kernel, w.materials,
+                                  {p.gravity, p.smoothingLength, p.speedOfSound, p.artificialViscosity});
+  addWcsphPressureAccelerations(ps, w.fluidNeighbours, w.boundary, w.boundaryNeighbours, w.kernel, w.materials);
   return {ps.acceleration, ps.mass};
 }
 }  // namespace

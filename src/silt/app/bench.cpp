@@ -44,7 +44,7 @@ Scene benchScene(int particles) {
 
 nlohmann::ordered_json stageSeconds(const StageTimes& t) {
   return {{"neighbours", t.neighbours}, {"porous", t.porous},           {"density", t.density},
-          {"forces", t.forces},         {"granular", t.granular},       {"integration", t.integration},
+          {"forces", t.forces},         {"pressure", t.pressure},     {"granular", t.granular},       {"integration", t.integration},
           {"emission", t.emission}};
 }
 

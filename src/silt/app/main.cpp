@@ -82,6 +82,10 @@ int runCommand(const CliRunOptions& o) {
                  kVersion, source.c_str(), dir.c_str(), world.particles.size(), world.boundary.size(),
                  double(world.params.speedOfSound), schedule.frameCount(), sim.threads(),
                  resuming ? (", resumed at t = " + std::to_string(world.time) + " s").c_str() : "");
+  if (!o.quiet && world.scene.simulation.pressureSolver == "dfsph")
+    std::fprintf(stderr,
+                 "silt: warning: simulation.pressureSolver \"dfsph\" is experimental: a tank at rest does not settle "
+                 "yet (docs/model.md, \"Pressure solvers\")\n");
   std::signal(SIGINT, onStopSignal);
   std::signal(SIGTERM, onStopSignal);
   try {

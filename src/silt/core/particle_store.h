@@ -16,6 +16,7 @@ struct ParticleStore {
   std::vector<Real> mass;
   std::vector<Real> density;
   std::vector<Real> pressure;
+  std::vector<Real> divergencePressure;  // DFSPH: the divergence-free solve's pressure, its next warm start
   std::vector<MaterialIndex> material;
   std::vector<ParticleId> id;
   std::vector<std::uint8_t> rigid;     // sand that passed the rigid test this step (LD09 eq. 5)
@@ -35,7 +36,7 @@ struct ParticleStore {
   template <typename F>
   void forEachColumn(F&& f) {
     f(position); f(velocity); f(acceleration); f(mass);
-    f(density); f(pressure); f(material); f(id); f(rigid); f(cluster);
+    f(density); f(pressure); f(divergencePressure); f(material); f(id); f(rigid); f(cluster);
     f(storedWater); f(saturation); f(cohesion); f(frictionCoefficient); f(viscosity);
   }
 
@@ -47,6 +48,7 @@ struct ParticleStore {
     mass.push_back(m);
     density.push_back(Real(0));
     pressure.push_back(Real(0));
+    divergencePressure.push_back(Real(0));
     material.push_back(mat);
     id.push_back(nextId);
     rigid.push_back(0);

@@ -61,6 +61,8 @@ std::string encodeCheckpoint(const World& world, int frame) {
   header["steps"] = world.steps;
   header["particleSteps"] = world.particleSteps;
   header["lastTimeStep"] = world.lastTimeStep;
+  header["densityIterations"] = world.densityIterations;
+  header["divergenceIterations"] = world.divergenceIterations;
   header["particles"] = world.particles.size();
   header["nextId"] = world.particles.nextId;
   header["ledger"] = world.ledger;
@@ -134,6 +136,8 @@ int readCheckpoint(const std::string& path, World& world) {
     world.steps = header.at("steps").get<std::uint64_t>();
     world.particleSteps = header.at("particleSteps").get<std::uint64_t>();
     world.lastTimeStep = header.at("lastTimeStep").get<double>();
+    world.densityIterations = header.value("densityIterations", std::uint64_t(0));
+    world.divergenceIterations = header.value("divergenceIterations", std::uint64_t(0));
     header.at("ledger").get_to(world.ledger);
     world.ledger.blockedCount.resize(world.ledger.emittedCount.size(), 0);  // absent before emitters could be blocked
     for (std::size_t k = 0; k < world.emitters.size(); ++k) {

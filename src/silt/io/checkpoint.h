@@ -14,7 +14,7 @@
 
 namespace silt {
 
-inline constexpr std::uint32_t kCheckpointFormat = 1;
+inline constexpr std::uint32_t kCheckpointFormat = 2;  // 2: the divergencePressure column
 
 class CheckpointError : public std::runtime_error {
  public:

@@ -43,6 +43,17 @@ nlohmann::ordered_json frameStats(const World& world, int frame, double wallSeco
   j["densityErrorMean"] = ps.size() ? errorSum / double(ps.size()) : 0.0;
   j["densityErrorMax"] = errorMax;
   j["kineticEnergy"] = kinetic;
+  // Iterations summed over all steps so far (the mean per step over a frame is
+  // the difference of two frames over their difference in steps), and the last step's.
+  const PressureSolveReport& last = world.pressureReport;
+  j["pressureSolver"] = {{"method", world.pressureSolver ? world.pressureSolver->name() : ""},
+                         {"densityIterations", world.densityIterations},
+                         {"divergenceIterations", world.divergenceIterations},
+                         {"lastStep",
+                          {{"densityIterations", last.densityIterations},
+                           {"divergenceIterations", last.divergenceIterations},
+                           {"densityError", last.densityError},
+                           {"divergenceError", last.divergenceError}}}};
   j["removed"] = removed;
   std::uint64_t rigidCount = 0;
   for (std::size_t i = 0; i < ps.size(); ++i) rigidCount += ps.rigid[i];

@@ -38,6 +38,9 @@ OrderedJson sceneToJson(const Scene& scene) {
   j["simulation"] = {{"particleSpacing", s.particleSpacing}, {"endTime", s.endTime},
                      {"gravity", vec(s.gravity)},          {"maxTimeStep", s.maxTimeStep},
                      {"minTimeStep", s.minTimeStep}, {"maxDensityError", s.maxDensityError},       {"cfl", s.cfl},
+                     {"pressureSolver", s.pressureSolver}, {"densityTolerance", s.densityTolerance},
+                     {"divergenceTolerance", s.divergenceTolerance},
+                     {"maxPressureIterations", s.maxPressureIterations},
                      {"speedOfSound", s.speedOfSound},     {"expectedMaxSpeed", s.expectedMaxSpeed},
                      {"xsph", s.xsph}, {"artificialViscosity", s.artificialViscosity},                     {"seed", s.seed},
                      {"reorderEvery", s.reorderEvery},     {"minFluidMass", s.minFluidMass}};

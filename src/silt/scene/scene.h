@@ -93,6 +93,10 @@ struct SimulationSpec {
   double minTimeStep = 1e-8;
   double maxDensityError = 0.5;  // a particle denser than (1 + this) rho_0 stops the run (exit 3)
   double cfl = 0.4;
+  std::string pressureSolver = "wcsph";  // "wcsph" or "dfsph" (fluid/pressure_solver.h)
+  double densityTolerance = 5e-4;       // DFSPH: mean compression at which the density solve stops
+  double divergenceTolerance = 1e-3;    // DFSPH: mean dt Drho/Dt / rho_0 at which the divergence solve stops
+  int maxPressureIterations = 100;      // DFSPH: iteration cap of each solve
   double speedOfSound = 0;   // 0: derived from expectedMaxSpeed
   double expectedMaxSpeed = 0;  // 0: estimated from the scene (sqrt(2 g H), emitter speeds)
   double xsph = 0;

@@ -232,6 +232,12 @@ Scene parseScene(const OrderedJson& document, const std::string& file) {
     sim.maxDensityError =
         s.number("maxDensityError", sim.maxDensityError, 1e-3, 100, "in [1e-3, 100] (relative to the rest density)");
     sim.cfl = s.number("cfl", sim.cfl, 1e-3, 1, "in (0, 1]");
+    sim.pressureSolver = s.string("pressureSolver", sim.pressureSolver, {"wcsph", "dfsph"});
+    sim.densityTolerance = s.number("densityTolerance", sim.densityTolerance, 1e-6, 0.1,
+                                    "in [1e-6, 0.1] (mean relative compression)");
+    sim.divergenceTolerance = s.number("divergenceTolerance", sim.divergenceTolerance, 1e-6, 0.1,
+                                       "in [1e-6, 0.1] (mean relative density change per step)");
+    sim.maxPressureIterations = s.integer("maxPressureIterations", sim.maxPressureIterations, 1, 10000, "in [1, 10000]");
     sim.speedOfSound = s.number("speedOfSound", sim.speedOfSound, 0, 1e5, ">= 0 (m/s; 0 = 10 x expectedMaxSpeed)");
     sim.expectedMaxSpeed = s.number("expectedMaxSpeed", sim.expectedMaxSpeed, 0, 1e4, ">= 0 (m/s; 0 = estimated)");
     sim.xsph = s.number("xsph", sim.xsph, 0, 1, "in [0, 1]");

@@ -9,6 +9,7 @@
 #include "silt/scene/memory_estimate.h"
 #include "silt/scene/scene_parser.h"
 #include "silt/sim/world.h"
+#include "silt/fluid/hydrostatic_start.h"
 
 namespace silt {
 namespace {
@@ -168,6 +169,15 @@ World buildWorld(const Scene& sceneIn) {
     scene.simulation.speedOfSound = 10 * scene.simulation.expectedMaxSpeed;
   }
   p.speedOfSound = Real(scene.simulation.speedOfSound);
+  {
+    PressureSolverSettings solver;
+    solver.method = scene.simulation.pressureSolver;
+    solver.speedOfSound = p.speedOfSound;
+    solver.densityTolerance = Real(scene.simulation.densityTolerance);
+    solver.divergenceTolerance = Real(scene.simulation.divergenceTolerance);
+    solver.maxIterations = scene.simulation.maxPressureIterations;
+    world.pressureSolver = makePressureSolver(solver);
+  }
 
   for (const auto& m : scene.materials) {
     MaterialParams mp;
@@ -214,6 +224,8 @@ World buildWorld(const Scene& sceneIn) {
     world.emitters.push_back(makeEmitter(scene.emitters[k], dx, std::uint64_t(sim.seed), k));
   // Saturation, cohesion, friction and viscosity from the initial stored water, so frame 0 shows them.
   updateMaterialLaws(world.particles, world.materials, p.waterDensity, p.bulkVolume);
+  // The bodies' weight, as the first step's pressure (what DFSPH starts from; WCSPH recomputes it).
+  setHydrostaticPressure(world.particles, p.gravity, p.spacing);
   return world;
 }
 

@@ -12,9 +12,7 @@
 #include "silt/boundary/wall_friction.h"
 #include "silt/boundary/wall_guard.h"
 #include "silt/boundary/wall_repulsion.h"
-#include "silt/fluid/density.h"
-#include "silt/fluid/forces.h"
-#include "silt/fluid/tait.h"
+#include "silt/fluid/non_pressure_forces.h"
 #include "silt/fluid/xsph.h"
 #include "silt/sim/domain.h"
 
@@ -156,7 +154,7 @@ Real chooseTimeStep(const World& world) {
   if (!e.finite) reportNonFinite(world);
   const Real h = p.smoothingLength;
   Real dt = p.maxTimeStep;
-  dt = std::min(dt, p.cfl * h / (p.speedOfSound + std::sqrt(e.maxSpeed2)));
+  dt = std::min(dt, world.pressureSolver->timeStepLimit(h, p.cfl, std::sqrt(e.maxSpeed2)));
   if (e.maxAcceleration2 > 0) dt = std::min(dt, Real(0.25) * std::sqrt(h / std::sqrt(e.maxAcceleration2)));
   Real maxViscosity = 0;
   for (const auto& m : world.materials) maxViscosity = std::max(maxViscosity, m.kinematicViscosity);
@@ -194,17 +192,24 @@ void step(World& world, Real dt) {
   updateMaterialLaws(ps, world.materials, p.waterDensity, p.bulkVolume);
   lap(times.porous);
 
-  computeDensity(ps, world.fluidNeighbours, world.boundary, world.boundaryNeighbours, world.kernel, world.materials);
-  computePressure(ps, world.materials);
-  extrapolateBoundaryPressure(world.boundary, ps.position, ps.density, ps.pressure, world.boundaryToFluid,
-                              world.kernel, p.gravity);
+  FluidSystem fluid{ps,           world.fluidNeighbours, world.boundary, world.boundaryNeighbours, world.boundaryToFluid,
+                    world.kernel, world.materials,        p.gravity};
+  world.pressureReport = {};
+  world.pressureSolver->computeDensity(fluid, dt, world.pressureReport);
   checkDensity(world);
   lap(times.density);
 
-  computeFluidAccelerations(ps, world.fluidNeighbours, world.boundary, world.boundaryNeighbours, world.kernel,
-                            world.materials, {p.gravity, p.smoothingLength, p.speedOfSound, p.artificialViscosity});
-  applyWallRepulsion(ps, world.boundary, world.boundaryNeighbours, world.materials, p.spacing, p.speedOfSound);
+  computeNonPressureAccelerations(ps, world.fluidNeighbours, world.boundary, world.boundaryNeighbours, world.kernel,
+                                  world.materials,
+                                  {p.gravity, p.smoothingLength, world.pressureSolver->penaltySpeed(dt, p.spacing),
+                                   p.artificialViscosity});
+  applyWallRepulsion(ps, world.boundary, world.boundaryNeighbours, world.materials, p.spacing,
+                     world.pressureSolver->penaltySpeed(dt, p.spacing));
   lap(times.forces);
+  world.pressureSolver->addPressureAccelerations(fluid, dt, world.pressureReport);
+  world.densityIterations += std::uint64_t(world.pressureReport.densityIterations);
+  world.divergenceIterations += std::uint64_t(world.pressureReport.divergenceIterations);
+  lap(times.pressure);
 
   // Symplectic Euler: the predicted velocity v*, the sand stages on it, then positions.
   const std::size_t n = ps.size();
@@ -232,7 +237,7 @@ std::string describeStageSplit(const StageTimes& t) {
   const double total = t.total() > 0 ? t.total() : 1;
   const std::pair<const char*, double> stages[] = {
       {"neighbours", t.neighbours}, {"porous", t.porous},           {"density", t.density},
-      {"forces", t.forces},         {"granular", t.granular},       {"integration", t.integration},
+      {"forces", t.forces},         {"pressure", t.pressure},     {"granular", t.granular},       {"integration", t.integration},
       {"emit/remove", t.emission}};
   std::string out;
   char buffer[64];

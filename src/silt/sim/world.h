@@ -2,6 +2,7 @@
 // The simulated world: particles, boundaries, emitters and the constants the
 // stages read. Built from a Scene by buildWorld; advanced by step().
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include "silt/boundary/boundary_particles.h"
@@ -11,6 +12,7 @@
 #include "silt/core/material.h"
 #include "silt/core/neighbour_grid.h"
 #include "silt/core/particle_store.h"
+#include "silt/fluid/pressure_solver.h"
 #include "silt/granular/friction.h"
 #include "silt/granular/rigid_clusters.h"
 #include "silt/porous/absorption.h"
@@ -53,17 +55,20 @@ struct MassLedger {
 struct StageTimes {
   double neighbours = 0;   // grid, neighbour lists, Morton reorder
   double porous = 0;       // Darcy flow, absorption, emission, saturation laws
-  double density = 0;      // density, Tait pressure, wall pressure
-  double forces = 0;       // pressure, viscosity, gravity, wall forces
+  double density = 0;      // density (DFSPH: and the divergence-free solve)
+  double forces = 0;       // viscosity, gravity, wall friction and repulsion
+  double pressure = 0;     // the pressure solver's force (WCSPH: Tait and the pair force; DFSPH: the density solve)
   double granular = 0;     // wall friction, stickiness, rigid test, friction stress, rigid clusters
   double integration = 0;  // velocity and position update, XSPH
   double emission = 0;     // emitters, added and removed particles
-  double total() const { return neighbours + porous + density + forces + granular + integration + emission; }
+  double total() const { return neighbours + porous + density + forces + pressure + granular + integration + emission; }
 };
 
 struct World {
   Scene scene;  // resolved: speedOfSound filled in
   SimulationParams params;
+  std::unique_ptr<PressureSolver> pressureSolver;  // simulation.pressureSolver
+  PressureSolveReport pressureReport;              // the last step's iterations and errors
   CubicSplineKernel kernel{1};
   std::vector<MaterialParams> materials;
   ParticleStore particles;
@@ -78,6 +83,7 @@ struct World {
   std::uint64_t steps = 0;
   std::uint64_t particleSteps = 0;  // sum over steps of the particle count
   double lastTimeStep = 0;
+  std::uint64_t densityIterations = 0, divergenceIterations = 0;  // pressure-solver iterations, summed over steps
   StageTimes times;
 
   // Scratch shared by the stages of one step.

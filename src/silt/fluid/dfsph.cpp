@@ -1,0 +1,298 @@
+#include "silt/fluid/dfsph.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <cstdio>
+#include <cstdlib>
+
+#include "silt/fluid/density.h"
+
+namespace silt {
+namespace {
+
+// A particle with fewer neighbours (wall samples included, itself not) is at
+// a free surface, where a sum-based density rate is biased low and the
+// divergence-free solve would glue it to the bulk (the threshold of the
+// DFSPH reference implementation, SPlisHSPlasH, in 3D).
+constexpr std::uint32_t kMinBulkNeighbours = 20;
+
+
+// Sums f(i) over [0, n) in fixed blocks, the blocks in parallel and their
+// sums in order: the same bits for any thread count.
+template <typename F>
+double orderedSum(std::size_t n, std::vector<double>& partial, F&& f) {
+  constexpr std::size_t kBlock = 2048;
+  const std::size_t blocks = (n + kBlock - 1) / kBlock;
+  partial.assign(blocks, 0.0);
+#pragma omp parallel for schedule(static)
+  for (std::size_t b = 0; b < blocks; ++b) {
+    double sum = 0;
+    const std::size_t end = std::min(n, (b + 1) * kBlock);
+    for (std::size_t i = b * kBlock; i < end; ++i) sum += double(f(i));
+    partial[b] = sum;
+  }
+  double total = 0;
+  for (double p : partial) total += p;
+  return total;
+}
+
+// Adds to velocity the change that the pressure q and the wall pressure p_b
+// (Pa, per wall sample) make in one step:
+// dv_i = -dt / m_i [sum_j f_ij (q_i + q_j) grad W_ij + f_i sum_b w_b (q_i + p_b / delta_0,i^2) grad W_ib],
+// delta_0 = rho_0 / m: the WCSPH solver's wall term (Akinci 2012 eq. 10 with Adami's p_b).
+void addPressureVelocity(const FluidSystem& s, const std::vector<Real>& q, const std::vector<Real>& wallPressure,
+                         Real dt, std::vector<Vec3>& velocity) {
+  const ParticleStore& ps = s.particles;
+  const std::size_t n = ps.size();
+  const Vec3* x = ps.position.data();
+  const Real* m = ps.mass.data();
+  const MaterialIndex* mat = ps.material.data();
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
+    const MaterialParams& mi = s.materials[mat[i]];
+    const Real fi = massFraction(mi, m[i]);
+    const Real qi = q[i];
+    Vec3 force = Vec3::Zero();
+    for (std::uint32_t k = s.neighbours.begin(i); k < s.neighbours.end(i); ++k) {
+      const std::uint32_t j = s.neighbours.index[k];
+      const Real qSum = qi + q[j];
+      if (j == i || qSum == 0) continue;
+      const Vec3 xij = x[i] - x[j];
+      const Real fij = std::min(fi, massFraction(s.materials[mat[j]], m[j]));
+      force -= fij * qSum * s.kernel.gradient(xij, xij.norm());
+    }
+    const Real rho0 = particleRestDensity(mi, m[i]);
+    const Real wallScale = (m[i] / rho0) * (m[i] / rho0);  // p_b -> q_b
+    Vec3 wall = Vec3::Zero();
+    for (std::uint32_t k = s.boundaryNeighbours.begin(i); k < s.boundaryNeighbours.end(i); ++k) {
+      const std::uint32_t b = s.boundaryNeighbours.index[k];
+      const Real qSum = qi + wallPressure[b] * wallScale;
+      if (qSum == 0) continue;
+      const Vec3 xib = x[i] - s.boundary.position[b];
+      wall += qSum * s.boundary.volume[b] * s.kernel.gradient(xib, xib.norm());
+    }
+    force -= fi * (rho0 / m[i]) * wall;  // w_b = rho_0,i V_b / m_i
+    velocity[i] += (dt / m[i]) * force;
+  }
+}
+
+// The wall pressure that the fluid pressure q gives, Adami 2012 eq. 27 without
+// its gravity term (which wallHydrostaticPressure holds): p_b = sum_f p_f W_bf /
+// sum_f W_bf with p_f = q_f delta_f^2. Linear in q, so that an iteration's
+// increment of q gives the increment of p_b.
+void extrapolateWallPressure(const FluidSystem& s, const std::vector<Real>& q, std::vector<Real>& wallPressure) {
+  const ParticleStore& ps = s.particles;
+  const std::size_t nb = s.boundary.size();
+  wallPressure.resize(nb);
+#pragma omp parallel for schedule(static)
+  for (std::size_t b = 0; b < nb; ++b) {
+    Real weight = 0, sum = 0;
+    for (std::uint32_t k = s.boundaryToFluid.begin(b); k < s.boundaryToFluid.end(b); ++k) {
+      const std::uint32_t f = s.boundaryToFluid.index[k];
+      const Real w = s.kernel.value((s.boundary.position[b] - ps.position[f]).norm());
+      const Real delta = ps.density[f] / ps.mass[f];
+      weight += w;
+      sum += w * q[f] * delta * delta;
+    }
+    wallPressure[b] = weight > 0 ? sum / weight : Real(0);
+  }
+}
+
+// Adami's gravity term, g . sum_f rho_f (x_b - x_f) W_bf / sum_f W_bf, at
+// least 0: the weight of the layer between a wall sample and the fluid it
+// holds, which a wall pressure copied from the fluid lacks. Without it a
+// particle along a side wall gets no vertical pressure gradient from the wall.
+void wallHydrostaticPressure(const FluidSystem& s, std::vector<Real>& wallPressure) {
+  const ParticleStore& ps = s.particles;
+  const std::size_t nb = s.boundary.size();
+  wallPressure.resize(nb);
+#pragma omp parallel for schedule(static)
+  for (std::size_t b = 0; b < nb; ++b) {
+    Real weight = 0, sum = 0;
+    for (std::uint32_t k = s.boundaryToFluid.begin(b); k < s.boundaryToFluid.end(b); ++k) {
+      const std::uint32_t f = s.boundaryToFluid.index[k];
+      const Vec3 xbf = s.boundary.position[b] - ps.position[f];
+      const Real w = s.kernel.value(xbf.norm());
+      weight += w;
+      sum += w * ps.density[f] * s.gravity.dot(xbf);
+    }
+    wallPressure[b] = weight > 0 ? std::max(Real(0), sum / weight) : Real(0);
+  }
+}
+
+// Drho_i/Dt = m_i sum_j (v_i - v_j) . grad W_ij + rho_0,i sum_b V_b v_i . grad W_ib (static walls).
+inline Real densityRate(const FluidSystem& s, std::size_t i, const std::vector<Vec3>& v) {
+  const ParticleStore& ps = s.particles;
+  const Vec3 xi = ps.position[i], vi = v[i];
+  Real fluid = 0;
+  for (std::uint32_t k = s.neighbours.begin(i); k < s.neighbours.end(i); ++k) {
+    const std::uint32_t j = s.neighbours.index[k];
+    if (j == i) continue;
+    const Vec3 xij = xi - ps.position[j];
+    fluid += (vi - v[j]).dot(s.kernel.gradient(xij, xij.norm()));
+  }
+  Real wall = 0;
+  for (std::uint32_t k = s.boundaryNeighbours.begin(i); k < s.boundaryNeighbours.end(i); ++k) {
+    const std::uint32_t b = s.boundaryNeighbours.index[k];
+    const Vec3 xib = xi - s.boundary.position[b];
+    wall += s.boundary.volume[b] * vi.dot(s.kernel.gradient(xib, xib.norm()));
+  }
+  return ps.mass[i] * fluid + particleRestDensity(s.materials[ps.material[i]], ps.mass[i]) * wall;
+}
+
+}  // namespace
+
+Real DfsphSolver::timeStepLimit(Real smoothingLength, Real cfl, Real maxSpeed) const {
+  return maxSpeed > 0 ? cfl * smoothingLength / maxSpeed : std::numeric_limits<Real>::infinity();  // BK17 sec. 4.4
+}
+
+void DfsphSolver::computeDensity(FluidSystem& s, Real dt, PressureSolveReport& report) {
+  ParticleStore& ps = s.particles;
+  silt::computeDensity(ps, s.neighbours, s.boundary, s.boundaryNeighbours, s.kernel, s.materials);
+
+  // D_i (BK17 eq. 8 in this form) and the bulk flags, at this step's positions.
+  const std::size_t n = ps.size();
+  inverseDiagonal_.resize(n);
+  bulk_.resize(n);
+  const Vec3* x = ps.position.data();
+  const Real* m = ps.mass.data();
+  const MaterialIndex* mat = ps.material.data();
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
+    const MaterialParams& mi = s.materials[mat[i]];
+    const Real fi = massFraction(mi, m[i]);
+    Vec3 fluidSum = Vec3::Zero(), fluidSumWeighted = Vec3::Zero();
+    Real squares = 0;
+    for (std::uint32_t k = s.neighbours.begin(i); k < s.neighbours.end(i); ++k) {
+      const std::uint32_t j = s.neighbours.index[k];
+      if (j == i) continue;
+      const Vec3 xij = x[i] - x[j];
+      const Vec3 gradW = s.kernel.gradient(xij, xij.norm());
+      const Real fij = std::min(fi, massFraction(s.materials[mat[j]], m[j]));
+      fluidSum += gradW;
+      fluidSumWeighted += fij * gradW;
+      squares += (m[i] / m[j]) * fij * gradW.squaredNorm();
+    }
+    Vec3 wall = Vec3::Zero();
+    for (std::uint32_t k = s.boundaryNeighbours.begin(i); k < s.boundaryNeighbours.end(i); ++k) {
+      const std::uint32_t b = s.boundaryNeighbours.index[k];
+      const Vec3 xib = x[i] - s.boundary.position[b];
+      wall += s.boundary.volume[b] * s.kernel.gradient(xib, xib.norm());
+    }
+    wall *= particleRestDensity(mi, m[i]) / m[i];
+    // The wall pressure's share of q_i (through p_b) is left to the iterations.
+    const Real diagonal = (fluidSumWeighted + fi * wall).dot(fluidSum + wall) + squares;
+    inverseDiagonal_[i] = diagonal > 0 ? Real(1) / diagonal : Real(0);
+    const std::uint32_t count =
+        (s.neighbours.end(i) - s.neighbours.begin(i) - 1) + (s.boundaryNeighbours.end(i) - s.boundaryNeighbours.begin(i));
+    bulk_[i] = count >= kMinBulkNeighbours;
+  }
+
+  if (dt <= 0) return;
+  // The divergence-free solve on the velocities as they are (BK17 alg. 2),
+  // on the bulk particles only.
+  report.divergenceIterations = solve(s, dt, false, ps.velocity, report.divergenceError);
+}
+
+void DfsphSolver::addPressureAccelerations(FluidSystem& s, Real dt, PressureSolveReport& report) {
+  ParticleStore& ps = s.particles;
+  const std::size_t n = ps.size();
+  predictedVelocity_.resize(n);
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) predictedVelocity_[i] = ps.velocity[i] + dt * ps.acceleration[i];
+  // The wall's gravity term is independent of q: applied once.
+  wallHydrostaticPressure(s, wallPressure_);
+  zero_.assign(n, Real(0));
+
+  addPressureVelocity(s, zero_, wallPressure_, dt, predictedVelocity_);
+  report.densityIterations = solve(s, dt, true, predictedVelocity_, report.densityError);
+
+  // The pressure found, p = q delta^2, for the sand stages, the wall friction
+  // and the next warm start; the acceleration that takes v to the corrected v*.
+  const Real invDt = Real(1) / dt;
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
+    const Real delta = ps.density[i] / ps.mass[i];
+    ps.pressure[i] = total_[i] * delta * delta;
+    ps.acceleration[i] = (predictedVelocity_[i] - ps.velocity[i]) * invDt;
+  }
+  extrapolateBoundaryPressure(s.boundary, ps.position, ps.density, ps.pressure, s.boundaryToFluid, s.kernel,
+                              s.gravity);
+}
+
+// The source of particle i at the current velocities, kg/m^3 per step, never
+// negative (BK17: only compression is corrected, so pressure never pulls):
+// density solve: rho*_i - rho_0,i with rho*_i = rho_i + dt Drho_i/Dt;
+// divergence solve: dt Drho_i/Dt, on bulk particles.
+Real DfsphSolver::source(const FluidSystem& s, std::size_t i, Real dt, bool densitySolve,
+                         const std::vector<Vec3>& velocity) const {
+  const ParticleStore& ps = s.particles;
+  if (inverseDiagonal_[i] == 0) return 0;
+  if (densitySolve) {
+    const Real rho0 = particleRestDensity(s.materials[ps.material[i]], ps.mass[i]);
+    return ps.density[i] + dt * densityRate(s, i, velocity) - rho0;
+  }
+  return bulk_[i] ? dt * densityRate(s, i, velocity) : Real(0);
+}
+
+// Jacobi iterations on q, each q_i += source_i / (dt^2 D_i) >= 0 (BK17 alg. 2
+// and 3), until the mean source over rho_0 is under the tolerance.
+int DfsphSolver::solve(FluidSystem& s, Real dt, bool densitySolve, std::vector<Vec3>& velocity, double& error) {
+  ParticleStore& ps = s.particles;
+  const std::size_t n = ps.size();
+  std::vector<Real>& total = densitySolve ? total_ : divergenceTotal_;
+  total.resize(n);
+  increment_.resize(n);
+  error = 0;
+  if (n == 0) return 0;
+  const Real invDt2 = Real(1) / (dt * dt);
+
+  // Warm start (BK17 sec. 4.4): half the last solve's pressure, where the
+  // particle is compressed again. Halving lets a pressure that is no longer
+  // needed fade, since the iterations only add (the reference
+  // implementation's choice). The density solve keeps its pressure in
+  // particles.pressure (checkpointed); the divergence solve in its column.
+  const std::vector<Real>& last = densitySolve ? ps.pressure : ps.divergencePressure;
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
+    const Real delta = ps.density[i] / ps.mass[i];
+    total[i] = source(s, i, dt, densitySolve, velocity) > 0 ? Real(0.5) * std::max(Real(0), last[i]) / (delta * delta)
+                                                            : Real(0);
+  }
+  extrapolateWallPressure(s, total, wallPressure_);
+  addPressureVelocity(s, total, wallPressure_, dt, velocity);
+
+  const double tolerance = densitySolve ? settings_.densityTolerance : settings_.divergenceTolerance;
+  const int minIterations = densitySolve ? 2 : 1;
+  int iterations = 0;
+  for (;;) {
+#pragma omp parallel for schedule(static)
+    for (std::size_t i = 0; i < n; ++i) increment_[i] = source(s, i, dt, densitySolve, velocity);
+    error = orderedSum(n, partial_, [&](std::size_t i) {
+              return std::max(Real(0), increment_[i]) / particleRestDensity(s.materials[ps.material[i]], ps.mass[i]);
+            }) /
+            double(n);
+    if ((iterations >= minIterations && error <= tolerance) || iterations >= settings_.maxIterations) break;
+#pragma omp parallel for schedule(static)
+    for (std::size_t i = 0; i < n; ++i) {
+      increment_[i] = std::max(Real(0), increment_[i]) * invDt2 * inverseDiagonal_[i];
+      total[i] += increment_[i];
+    }
+    extrapolateWallPressure(s, increment_, wallPressure_);
+    addPressureVelocity(s, increment_, wallPressure_, dt, velocity);
+    ++iterations;
+  }
+
+  if (!densitySolve) {
+    // Kept as a pressure (q delta^2, Pa s / dt) for the next warm start.
+#pragma omp parallel for schedule(static)
+    for (std::size_t i = 0; i < n; ++i) {
+      const Real delta = ps.density[i] / ps.mass[i];
+      ps.divergencePressure[i] = total[i] * delta * delta;
+    }
+  }
+  return iterations;
+}
+
+}  // namespace silt

@@ -1,0 +1,67 @@
+#include "silt/fluid/non_pressure_forces.h"
+
+#include <cmath>
+
+namespace silt {
+
+void computeNonPressureAccelerations(ParticleStore& particles, const NeighbourLists& neighbours,
+                                     const BoundaryParticles& boundary, const NeighbourLists& boundaryNeighbours,
+                                     const CubicSplineKernel& kernel, const std::vector<MaterialParams>& materials,
+                                     const NonPressureForceParams& params) {
+  const std::size_t n = particles.size();
+  const Vec3* x = particles.position.data();
+  const Vec3* v = particles.velocity.data();
+  const Real* m = particles.mass.data();
+  const Real* rho = particles.density.data();
+  const Real* nuOf = particles.viscosity.data();
+  const Real h = params.smoothingLength;
+  const Real epsilon = Real(0.01) * h * h;  // keeps 1/r^2 finite (docs/model.md)
+  const Real alphaTerm = 2 * params.artificialViscosity * h * params.speedOfSound;
+  constexpr Real kViscosityFactor = 2 * (3 + 2);  // 2(d + 2), d = 3 (Monaghan 2005 eq. 6.5)
+
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec3 xi = x[i], vi = v[i];
+    Vec3 viscous = Vec3::Zero();
+    Vec3 artificial = Vec3::Zero();
+    for (std::uint32_t k = neighbours.begin(i); k < neighbours.end(i); ++k) {
+      const std::uint32_t j = neighbours.index[k];
+      if (j == i) continue;
+      const Vec3 xij = xi - x[j];
+      const Real r2 = xij.squaredNorm();
+      const Vec3 gradW = kernel.gradient(xij, std::sqrt(r2));
+      const Real deltaJ = rho[j] / m[j];  // number density (Solenthaler & Pajarola 2008)
+      // Laplacian viscosity with the pair-mean kinematic viscosity.
+      const Real nu = Real(0.5) * (nuOf[i] + nuOf[j]);
+      const Real vDotX = (vi - v[j]).dot(xij);
+      viscous += (nu / deltaJ) * (vDotX / (r2 + epsilon)) * gradW;
+      // Artificial viscosity on approaching pairs only (BT07 eq. 11):
+      // Pi_ij = -nu_a (v_ij.x_ij) / (r^2 + eps h^2), nu_a = 2 alpha h c / (rho_i + rho_j).
+      if (alphaTerm > 0 && vDotX < 0) {
+        const Real pi = -alphaTerm / (rho[i] + rho[j]) * vDotX / (r2 + epsilon);
+        artificial -= m[j] * pi * gradW;
+      }
+    }
+    Vec3 acceleration = kViscosityFactor * viscous + artificial + params.gravity;
+
+    // Wall friction on approaching particles, Akinci 2012 eq. 11, with the
+    // wall sample as a frozen particle of mass Psi_b = rho_0 V_b.
+    const Real rho0 = particleRestDensity(materials[particles.material[i]], m[i]);
+    for (std::uint32_t k = boundaryNeighbours.begin(i); k < boundaryNeighbours.end(i); ++k) {
+      const std::uint32_t b = boundaryNeighbours.index[k];
+      const Real sigma = boundary.friction[b];
+      if (sigma <= 0) continue;
+      const Vec3 xib = xi - boundary.position[b];
+      const Real approach = vi.dot(xib);
+      if (approach >= 0) continue;
+      const Real r2 = xib.squaredNorm();
+      const Vec3 gradW = kernel.gradient(xib, std::sqrt(r2));
+      const Real nu = sigma * h * params.speedOfSound / (2 * rho[i]);
+      const Real pi = -nu * approach / (r2 + epsilon);
+      acceleration -= rho0 * boundary.volume[b] * pi * gradW;
+    }
+    particles.acceleration[i] = acceleration;
+  }
+}
+
+}  // namespace silt

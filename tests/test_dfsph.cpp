@@ -1,0 +1,84 @@
+// The DFSPH pressure solver (simulation.pressureSolver = "dfsph", fluid/dfsph.h)
+// from the scene file on: its steps, its density error, determinism and exact
+// restarts. It is experimental: a tank at rest does not settle yet (docs/model.md).
+#include <gtest/gtest.h>
+#include <omp.h>
+
+#include <filesystem>
+
+#include "silt/io/checkpoint.h"
+#include "silt/io/frame.h"
+#include "silt/sim/step.h"
+#include "test_support.h"
+
+using namespace silt;
+
+namespace {
+// The scene caps the step at 0.5 ms for WCSPH; DFSPH is given room.
+const std::vector<std::string> kDamBreak = {"simulation.particleSpacing=0.005", "simulation.pressureSolver=dfsph",
+                                            "simulation.maxTimeStep=0.01"};
+
+double meanCompression(const World& w) {
+  double sum = 0;
+  for (std::size_t i = 0; i < w.particles.size(); ++i)
+    sum += std::max(0.0, double(compression(w.particles.density[i], w.materials[w.particles.material[i]],
+                                            w.particles.mass[i])));
+  return sum / double(w.particles.size());
+}
+}  // namespace
+
+// The dam break with DFSPH: every particle stays in the tank, the density
+// error at the end of each 0.05 s is within the solver's 0.05 % mean (plus
+// what one step moves, bounded by 0.1 %), and the velocity CFL takes steps at
+// least 5 times longer than WCSPH's acoustic CFL in the same scene.
+TEST(Dfsph, DamBreakHoldsItsDensityWithLongerSteps) {
+  World dfsph = test::loadWorld("scenes/dam_break.json", kDamBreak);
+  World wcsph = test::loadWorld("scenes/dam_break.json", {"simulation.particleSpacing=0.005"});
+  ASSERT_STREQ(dfsph.pressureSolver->name(), "dfsph");
+  ASSERT_STREQ(wcsph.pressureSolver->name(), "wcsph");
+  const std::size_t n = dfsph.particles.size();
+  for (int k = 1; k <= 6; ++k) {
+    advanceTo(dfsph, 0.05 * k);
+    EXPECT_LT(meanCompression(dfsph), 1e-3) << "t = " << 0.05 * k;
+  }
+  advanceTo(wcsph, 0.3);
+  EXPECT_EQ(dfsph.particles.size(), n);
+  EXPECT_EQ(dfsph.ledger.removedCount[0], 0u);
+  EXPECT_GT(dfsph.densityIterations, dfsph.steps);  // at least one iteration per step
+  EXPECT_LT(5 * dfsph.steps, wcsph.steps) << "DFSPH " << dfsph.steps << " steps, WCSPH " << wcsph.steps;
+  std::printf("dam break, 0.3 s: %zu particles, DFSPH %llu steps (%llu density iterations), WCSPH %llu steps\n", n,
+              (unsigned long long)dfsph.steps, (unsigned long long)dfsph.densityIterations, (unsigned long long)wcsph.steps);
+}
+
+// Same scene, same seed: the same bits with 1 and 2 threads (the solver's
+// means are summed in a fixed order, so the iteration counts agree).
+TEST(Dfsph, IdenticalWithOneAndTwoThreads) {
+  auto run = [](int threads) {
+    omp_set_num_threads(threads);
+    std::vector<std::string> overrides = kDamBreak;
+    overrides.push_back("simulation.reorderEvery=3");
+    World w = test::loadWorld("scenes/dam_break.json", overrides);
+    advanceTo(w, 0.1);
+    omp_set_num_threads(omp_get_num_procs());
+    return std::make_pair(encodeCheckpoint(w, 1), w.densityIterations);
+  };
+  const auto one = run(1), two = run(2);
+  EXPECT_EQ(one.second, two.second);
+  EXPECT_TRUE(one.first == two.first);
+}
+
+// A checkpoint holds the warm starts (particles.pressure and
+// divergencePressure): resuming gives the same bits as running on.
+TEST(Dfsph, RestartIsExact) {
+  World a = test::loadWorld("scenes/dam_break.json", kDamBreak);
+  advanceTo(a, 0.05);
+  const std::filesystem::path dir = test::freshDir("dfsph_restart");
+  std::filesystem::create_directories(dir);
+  const std::string path = (dir / "checkpoint.silt").string();
+  writeCheckpoint(a, 1, path);
+  World b = test::loadWorld("scenes/dam_break.json", kDamBreak);
+  readCheckpoint(path, b);
+  advanceTo(a, 0.1);
+  advanceTo(b, 0.1);
+  EXPECT_TRUE(encodeCheckpoint(a, 2) == encodeCheckpoint(b, 2));
+}
