@@ -35,6 +35,7 @@
 #include <algorithm>
 #include <vector>
 
+#include "silt/fluid/hydrostatic_start.h"
 #include "silt/fluid/pressure_solver.h"
 
 namespace silt {
@@ -44,6 +45,11 @@ class DfsphSolver final : public PressureSolver {
   explicit DfsphSolver(const PressureSolverSettings& settings) : settings_(settings) {}
   const char* name() const override { return "dfsph"; }
   Real timeStepLimit(Real smoothingLength, Real cfl, Real maxSpeed) const override;
+  // The bodies' weight as the first warm start.
+  void prepareStart(ParticleStore& particles, const std::vector<Vec3>& walls, const Vec3& gravity, Real spacing,
+                    const std::vector<MaterialParams>&) override {
+    setHydrostaticPressure(particles, walls, gravity, spacing);
+  }
   // The penalty's stiffness 0.8 c^2 / dx^2 (boundary/wall_repulsion.h) stays
   // stable for symplectic Euler while c dt < 2.2 dx; c is capped at dx / dt.
   Real penaltySpeed(Real dt, Real spacing) const override {

@@ -52,6 +52,10 @@ class PressureSolver {
   // The speed that scales the explicit wall penalty (boundary/wall_repulsion.h)
   // at this step: c for WCSPH, whose step the acoustic CFL already bounds.
   virtual Real penaltySpeed(Real dt, Real spacing) const = 0;
+  // Once, on the bodies as the scene made them: the state at rest the
+  // solver starts from (fluid/hydrostatic_start.h).
+  virtual void prepareStart(ParticleStore& particles, const std::vector<Vec3>& walls, const Vec3& gravity, Real spacing,
+                            const std::vector<MaterialParams>& materials) = 0;
   virtual void computeDensity(FluidSystem& system, Real dt, PressureSolveReport& report) = 0;
   virtual void addPressureAccelerations(FluidSystem& system, Real dt, PressureSolveReport& report) = 0;
 };

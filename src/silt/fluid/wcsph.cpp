@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "silt/fluid/density.h"
+#include "silt/fluid/hydrostatic_start.h"
 #include "silt/fluid/tait.h"
 
 namespace silt {
@@ -56,6 +57,15 @@ void addWcsphPressureAccelerations(ParticleStore& particles, const NeighbourList
 
 Real WcsphSolver::timeStepLimit(Real smoothingLength, Real cfl, Real maxSpeed) const {
   return cfl * smoothingLength / (speedOfSound_ + maxSpeed);  // BT07 eq. 7
+}
+
+void WcsphSolver::prepareStart(ParticleStore& particles, const std::vector<Vec3>& walls, const Vec3& gravity, Real spacing,
+                               const std::vector<MaterialParams>&) {
+  // Only the pressure (frame 0 shows it; the first step recomputes it from the
+  // density). Starting the bodies compressed to the Tait density of their
+  // weight took the tank's acoustic ringing away, but left the deep layers
+  // 3.4 % over rho g d at 1 cm (CHANGELOG.md).
+  setHydrostaticPressure(particles, walls, gravity, spacing);
 }
 
 void WcsphSolver::computeDensity(FluidSystem& s, Real, PressureSolveReport&) {

@@ -22,6 +22,9 @@ class WcsphSolver final : public PressureSolver {
   const char* name() const override { return "wcsph"; }
   Real timeStepLimit(Real smoothingLength, Real cfl, Real maxSpeed) const override;
   Real penaltySpeed(Real, Real) const override { return speedOfSound_; }
+  // The bodies' weight as frame 0's pressure.
+  void prepareStart(ParticleStore& particles, const std::vector<Vec3>& walls, const Vec3& gravity, Real spacing,
+                    const std::vector<MaterialParams>& materials) override;
   void computeDensity(FluidSystem& system, Real dt, PressureSolveReport& report) override;
   void addPressureAccelerations(FluidSystem& system, Real dt, PressureSolveReport& report) override;
 

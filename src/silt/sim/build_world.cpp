@@ -9,7 +9,6 @@
 #include "silt/scene/memory_estimate.h"
 #include "silt/scene/scene_parser.h"
 #include "silt/sim/world.h"
-#include "silt/fluid/hydrostatic_start.h"
 
 namespace silt {
 namespace {
@@ -224,8 +223,8 @@ World buildWorld(const Scene& sceneIn) {
     world.emitters.push_back(makeEmitter(scene.emitters[k], dx, std::uint64_t(sim.seed), k));
   // Saturation, cohesion, friction and viscosity from the initial stored water, so frame 0 shows them.
   updateMaterialLaws(world.particles, world.materials, p.waterDensity, p.bulkVolume);
-  // The bodies' weight, as the first step's pressure (what DFSPH starts from; WCSPH recomputes it).
-  setHydrostaticPressure(world.particles, p.gravity, p.spacing);
+  // The bodies at rest under their weight, as the pressure solver starts from it.
+  world.pressureSolver->prepareStart(world.particles, world.boundary.position, p.gravity, p.spacing, world.materials);
   return world;
 }
 
