@@ -49,8 +49,10 @@ class PressureSolver {
   virtual const char* name() const = 0;
   // The largest step the solver allows at this maximum speed.
   virtual Real timeStepLimit(Real smoothingLength, Real cfl, Real maxSpeed) const = 0;
-  // The speed that scales the explicit wall penalty (boundary/wall_repulsion.h)
-  // at this step: c for WCSPH, whose step the acoustic CFL already bounds.
+  // The speed that scales the explicit terms built on c at this step: the
+  // wall penalty (boundary/wall_repulsion.h), the artificial viscosity and the
+  // wall friction (fluid/non_pressure_forces.h). c for WCSPH, whose step the
+  // acoustic CFL already bounds.
   virtual Real penaltySpeed(Real dt, Real spacing) const = 0;
   // Once, on the bodies as the scene made them: the state at rest the
   // solver starts from (fluid/hydrostatic_start.h).
