@@ -43,7 +43,9 @@ std::vector<Column> restingColumns(const ParticleStore& ps, const std::vector<Ve
     return false;
   };
   std::vector<Column> columns;
-  for (auto& [key, column] : byKey) {
+  for (auto& entry : byKey) {
+    const Key& key = entry.first;
+    Column& column = entry.second;
     std::sort(column.members.begin(), column.members.end());
     Column segment;
     auto close = [&] {
