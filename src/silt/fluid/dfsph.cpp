@@ -77,26 +77,40 @@ void addPressureVelocity(const FluidSystem& s, const std::vector<Real>& q, const
   }
 }
 
+// For each wall sample, the kernel-weighted average over its fluid neighbours,
+// sum_f weighted(f, x_b - x_f, W_bf) / sum_f W_bf, where weighted gives the
+// value times W_bf; 0 where no fluid is near (the form of Adami 2012 eq. 27).
+template <typename Value>
+void averageOverWallNeighbours(const FluidSystem& s, Value&& weighted, std::vector<Real>& average) {
+  const std::size_t nb = s.boundary.size();
+  average.resize(nb);
+#pragma omp parallel for schedule(static)
+  for (std::size_t b = 0; b < nb; ++b) {
+    Real weight = 0, sum = 0;
+    for (std::uint32_t k = s.boundaryToFluid.begin(b); k < s.boundaryToFluid.end(b); ++k) {
+      const std::uint32_t f = s.boundaryToFluid.index[k];
+      const Vec3 xbf = s.boundary.position[b] - s.particles.position[f];
+      const Real w = s.kernel.value(xbf.norm());
+      weight += w;
+      sum += weighted(f, xbf, w);
+    }
+    average[b] = weight > 0 ? sum / weight : Real(0);
+  }
+}
+
 // The wall pressure that the fluid pressure q gives, Adami 2012 eq. 27 without
 // its gravity term (which wallHydrostaticPressure holds): p_b = sum_f p_f W_bf /
 // sum_f W_bf with p_f = q_f delta_f^2. Linear in q, so that an iteration's
 // increment of q gives the increment of p_b.
 void extrapolateWallPressure(const FluidSystem& s, const std::vector<Real>& q, std::vector<Real>& wallPressure) {
   const ParticleStore& ps = s.particles;
-  const std::size_t nb = s.boundary.size();
-  wallPressure.resize(nb);
-#pragma omp parallel for schedule(static)
-  for (std::size_t b = 0; b < nb; ++b) {
-    Real weight = 0, sum = 0;
-    for (std::uint32_t k = s.boundaryToFluid.begin(b); k < s.boundaryToFluid.end(b); ++k) {
-      const std::uint32_t f = s.boundaryToFluid.index[k];
-      const Real w = s.kernel.value((s.boundary.position[b] - ps.position[f]).norm());
-      const Real delta = ps.density[f] / ps.mass[f];
-      weight += w;
-      sum += w * q[f] * delta * delta;
-    }
-    wallPressure[b] = weight > 0 ? sum / weight : Real(0);
-  }
+  averageOverWallNeighbours(
+      s,
+      [&](std::uint32_t f, const Vec3&, Real w) {
+        const Real delta = ps.density[f] / ps.mass[f];
+        return w * q[f] * delta * delta;
+      },
+      wallPressure);
 }
 
 // Adami's gravity term, g . sum_f rho_f (x_b - x_f) W_bf / sum_f W_bf, at
@@ -105,20 +119,10 @@ void extrapolateWallPressure(const FluidSystem& s, const std::vector<Real>& q, s
 // particle along a side wall gets no vertical pressure gradient from the wall.
 void wallHydrostaticPressure(const FluidSystem& s, std::vector<Real>& wallPressure) {
   const ParticleStore& ps = s.particles;
-  const std::size_t nb = s.boundary.size();
-  wallPressure.resize(nb);
-#pragma omp parallel for schedule(static)
-  for (std::size_t b = 0; b < nb; ++b) {
-    Real weight = 0, sum = 0;
-    for (std::uint32_t k = s.boundaryToFluid.begin(b); k < s.boundaryToFluid.end(b); ++k) {
-      const std::uint32_t f = s.boundaryToFluid.index[k];
-      const Vec3 xbf = s.boundary.position[b] - ps.position[f];
-      const Real w = s.kernel.value(xbf.norm());
-      weight += w;
-      sum += w * ps.density[f] * s.gravity.dot(xbf);
-    }
-    wallPressure[b] = weight > 0 ? std::max(Real(0), sum / weight) : Real(0);
-  }
+  averageOverWallNeighbours(
+      s, [&](std::uint32_t f, const Vec3& xbf, Real w) { return w * ps.density[f] * s.gravity.dot(xbf); },
+      wallPressure);
+  for (Real& p : wallPressure) p = std::max(Real(0), p);
 }
 
 // Drho_i/Dt = m_i sum_j (v_i - v_j) . grad W_ij + rho_0,i sum_b V_b v_i . grad W_ib (static walls).
