@@ -42,10 +42,14 @@ TriangleMesh parsePly(const std::string& bytes, const std::string& path) {
   TriangleMesh mesh;
   if (const ply::Element* vertex = file.find("vertex")) {
     const ply::Property* axis[3] = {vertex->find("x"), vertex->find("y"), vertex->find("z")};
+    // Without its coordinates a vertex row takes no bytes, so its count is
+    // bounded by nothing in the file (a fuzzed header asked for 89 million).
+    for (int a = 0; a < 3; ++a)
+      if (vertex->count > 0 && (!axis[a] || axis[a]->isList))
+        throw MeshError(path + ": PLY vertex element has no scalar property '" + "xyz"[a] + "'");
     mesh.vertices.assign(vertex->count, Vec3d(0, 0, 0));
     for (int a = 0; a < 3; ++a)
-      if (axis[a] && !axis[a]->isList)
-        for (std::size_t k = 0; k < vertex->count; ++k) mesh.vertices[k][a] = axis[a]->values[k];
+      for (std::size_t k = 0; k < vertex->count; ++k) mesh.vertices[k][a] = axis[a]->values[k];
   }
   if (const ply::Element* face = file.find("face")) {
     const ply::Property* ids = face->find("vertex_indices");
