@@ -60,6 +60,8 @@ add_library(silt_core STATIC
   src/silt/fluid/pressure_solver.cpp
   src/silt/fluid/hydrostatic_start.cpp
   src/silt/fluid/xsph.cpp
+  src/silt/fluid/viscosity_solver.cpp
+  src/silt/fluid/implicit_viscosity.cpp
   src/silt/boundary/boundary_particles.cpp
   src/silt/boundary/mesh.cpp
   src/silt/boundary/sampling.cpp

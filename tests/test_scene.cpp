@@ -34,7 +34,7 @@ TEST(SceneErrors, CorpusIsRejectedWithClearMessages) {
     EXPECT_FALSE(fs::exists(out)) << file << ": nothing may be written";
     ++checked;
   }
-  EXPECT_EQ(checked, 17);
+  EXPECT_EQ(checked, 18);
 }
 
 TEST(SceneErrors, MissingSceneFileAndBadSetExitWithTwo) {

@@ -44,7 +44,7 @@ Scene benchScene(int particles) {
 
 nlohmann::ordered_json stageSeconds(const StageTimes& t) {
   return {{"neighbours", t.neighbours}, {"porous", t.porous},           {"density", t.density},
-          {"forces", t.forces},         {"pressure", t.pressure},     {"granular", t.granular},       {"integration", t.integration},
+          {"forces", t.forces},         {"viscosity", t.viscosity},   {"pressure", t.pressure},     {"granular", t.granular},       {"integration", t.integration},
           {"emission", t.emission}};
 }
 
@@ -61,6 +61,8 @@ int runSceneBench(const BenchOptions& options) {
     advanceTo(world, options.from);
     world.times = StageTimes{};
     const std::uint64_t stepsBefore = world.steps, particleStepsBefore = world.particleSteps;
+    const auto boundBefore = world.stepsBoundBy;
+    const std::uint64_t viscosityBefore = world.viscosityIterations, densityBefore = world.densityIterations;
     const std::size_t particlesBefore = world.particles.size();
     const double start = omp_get_wtime();
     advanceTo(world, options.from + options.segment);
@@ -72,6 +74,17 @@ int runSceneBench(const BenchOptions& options) {
                 "%.3f M particle-steps/s\n  %s\n",
                 threads, particlesBefore, world.particles.size(), (unsigned long long)steps, wall, perFrame,
                 rate * 1e-6, describeStageSplit(world.times).c_str());
+    // Which limit chose the steps: what a larger step must first lift.
+    nlohmann::ordered_json boundBy = nlohmann::ordered_json::object();
+    std::string bound;
+    for (std::size_t k = 0; k < boundBefore.size(); ++k) {
+      const std::uint64_t count = world.stepsBoundBy[k] - boundBefore[k];
+      boundBy[kStepLimitNames[k]] = count;
+      if (count > 0) bound += (bound.empty() ? "" : ", ") + std::string(kStepLimitNames[k]) + " " + std::to_string(count);
+    }
+    std::printf("  steps bound by: %s; %llu density, %llu viscosity iterations\n", bound.c_str(),
+                (unsigned long long)(world.densityIterations - densityBefore),
+                (unsigned long long)(world.viscosityIterations - viscosityBefore));
     const StageTimes& t = world.times;
     results.push_back({{"scene", options.sceneFile},
                        {"threads", threads},
@@ -80,6 +93,9 @@ int runSceneBench(const BenchOptions& options) {
                        {"seconds", wall},
                        {"secondsPerFrame", perFrame},
                        {"particleStepsPerSecond", rate},
+                       {"stepsBoundBy", boundBy},
+                       {"densityIterations", world.densityIterations - densityBefore},
+                       {"viscosityIterations", world.viscosityIterations - viscosityBefore},
                        {"stageSeconds", stageSeconds(t)}});
   }
   if (!options.jsonFile.empty()) std::ofstream(options.jsonFile) << results.dump(2) << "\n";

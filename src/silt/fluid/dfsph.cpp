@@ -3,9 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <cstdio>
-#include <cstdlib>
 
+#include "silt/core/ordered_sum.h"
 #include "silt/fluid/density.h"
 
 namespace silt {
@@ -16,26 +15,6 @@ namespace {
 // divergence-free solve would glue it to the bulk (the threshold of the
 // DFSPH reference implementation, SPlisHSPlasH, in 3D).
 constexpr std::uint32_t kMinBulkNeighbours = 20;
-
-
-// Sums f(i) over [0, n) in fixed blocks, the blocks in parallel and their
-// sums in order: the same bits for any thread count.
-template <typename F>
-double orderedSum(std::size_t n, std::vector<double>& partial, F&& f) {
-  constexpr std::size_t kBlock = 2048;
-  const std::size_t blocks = (n + kBlock - 1) / kBlock;
-  partial.assign(blocks, 0.0);
-#pragma omp parallel for schedule(static)
-  for (std::size_t b = 0; b < blocks; ++b) {
-    double sum = 0;
-    const std::size_t end = std::min(n, (b + 1) * kBlock);
-    for (std::size_t i = b * kBlock; i < end; ++i) sum += double(f(i));
-    partial[b] = sum;
-  }
-  double total = 0;
-  for (double p : partial) total += p;
-  return total;
-}
 
 // Adds to velocity the change that the pressure q and the wall pressure p_b
 // (Pa, per wall sample) make in one step:

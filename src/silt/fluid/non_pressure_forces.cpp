@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "silt/fluid/viscosity_solver.h"
+
 namespace silt {
 
 void computeNonPressureAccelerations(ParticleStore& particles, const NeighbourLists& neighbours,
@@ -17,7 +19,6 @@ void computeNonPressureAccelerations(ParticleStore& particles, const NeighbourLi
   const Real h = params.smoothingLength;
   const Real epsilon = Real(0.01) * h * h;  // keeps 1/r^2 finite (docs/model.md)
   const Real alphaTerm = 2 * params.artificialViscosity * h * params.speedOfSound;
-  constexpr Real kViscosityFactor = 2 * (3 + 2);  // 2(d + 2), d = 3 (Monaghan 2005 eq. 6.5)
 
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < n; ++i) {
@@ -31,10 +32,12 @@ void computeNonPressureAccelerations(ParticleStore& particles, const NeighbourLi
       const Real r2 = xij.squaredNorm();
       const Vec3 gradW = kernel.gradient(xij, std::sqrt(r2));
       const Real deltaJ = rho[j] / m[j];  // number density (Solenthaler & Pajarola 2008)
-      // Laplacian viscosity with the pair-mean kinematic viscosity.
-      const Real nu = Real(0.5) * (nuOf[i] + nuOf[j]);
       const Real vDotX = (vi - v[j]).dot(xij);
-      viscous += (nu / deltaJ) * (vDotX / (r2 + epsilon)) * gradW;
+      // Laplacian viscosity with the pair-mean kinematic viscosity.
+      if (params.laplacianViscosity) {
+        const Real nu = Real(0.5) * (nuOf[i] + nuOf[j]);
+        viscous += (nu / deltaJ) * (vDotX / (r2 + epsilon)) * gradW;
+      }
       // Artificial viscosity on approaching pairs only (BT07 eq. 11):
       // Pi_ij = -nu_a (v_ij.x_ij) / (r^2 + eps h^2), nu_a = 2 alpha h c / (rho_i + rho_j).
       if (alphaTerm > 0 && vDotX < 0) {

@@ -1,6 +1,7 @@
 #pragma once
 // The accelerations that do not come from the pressure: gravity, Laplacian
-// viscosity, artificial viscosity and the Akinci wall friction. Overwrites
+// viscosity (with simulation.viscositySolver "explicit"), artificial
+// viscosity and the Akinci wall friction. Overwrites
 // particles.acceleration; the pressure solver adds its part after.
 #include <vector>
 
@@ -15,6 +16,7 @@ struct NonPressureForceParams {
   Real smoothingLength;  // h = h_s / 2
   Real speedOfSound;     // c in the artificial viscosity and the wall friction (BT07 eq. 11, Akinci eq. 11)
   Real artificialViscosity;  // alpha of Monaghan 1992 / BT07 eq. 11; 0 = off
+  bool laplacianViscosity = true;  // false: the implicit viscosity solver applies it (fluid/viscosity_solver.h)
 };
 
 void computeNonPressureAccelerations(ParticleStore& particles, const NeighbourLists& neighbours,

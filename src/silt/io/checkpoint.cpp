@@ -63,6 +63,8 @@ std::string encodeCheckpoint(const World& world, int frame) {
   header["lastTimeStep"] = world.lastTimeStep;
   header["densityIterations"] = world.densityIterations;
   header["divergenceIterations"] = world.divergenceIterations;
+  header["viscosityIterations"] = world.viscosityIterations;
+  header["stepsBoundBy"] = world.stepsBoundBy;
   header["particles"] = world.particles.size();
   header["nextId"] = world.particles.nextId;
   header["ledger"] = world.ledger;
@@ -138,6 +140,8 @@ int readCheckpoint(const std::string& path, World& world) {
     world.lastTimeStep = header.at("lastTimeStep").get<double>();
     world.densityIterations = header.value("densityIterations", std::uint64_t(0));
     world.divergenceIterations = header.value("divergenceIterations", std::uint64_t(0));
+    world.viscosityIterations = header.value("viscosityIterations", std::uint64_t(0));
+    world.stepsBoundBy = header.value("stepsBoundBy", decltype(world.stepsBoundBy){});
     header.at("ledger").get_to(world.ledger);
     world.ledger.blockedCount.resize(world.ledger.emittedCount.size(), 0);  // absent before emitters could be blocked
     for (std::size_t k = 0; k < world.emitters.size(); ++k) {

@@ -1,5 +1,7 @@
 #include "silt/io/stats.h"
 
+#include <cmath>
+
 namespace silt {
 
 nlohmann::ordered_json frameStats(const World& world, int frame, double wallSeconds) {
@@ -54,6 +56,22 @@ nlohmann::ordered_json frameStats(const World& world, int frame, double wallSeco
                            {"divergenceIterations", last.divergenceIterations},
                            {"densityError", last.densityError},
                            {"divergenceError", last.divergenceError}}}};
+  j["viscositySolver"] = {{"method", world.viscositySolver ? world.viscositySolver->name() : ""},
+                          {"iterations", world.viscosityIterations},
+                          {"lastStep",
+                           {{"iterations", world.viscosityReport.iterations},
+                            {"residual", world.viscosityReport.residual}}}};
+  // Which limit chose each step (summed since the start), the last step's
+  // limits in seconds (null where none applies) and its Darcy substeps.
+  nlohmann::ordered_json boundBy = nlohmann::ordered_json::object(), limits = nlohmann::ordered_json::object();
+  for (std::size_t k = 0; k < world.stepsBoundBy.size(); ++k) {
+    boundBy[kStepLimitNames[k]] = world.stepsBoundBy[k];
+    const Real value = world.lastLimits.value[k];
+    limits[kStepLimitNames[k]] = std::isfinite(value) ? nlohmann::ordered_json(value) : nlohmann::ordered_json();
+  }
+  j["timeStep"] = {{"stepsBoundBy", boundBy},
+                   {"lastStep", {{"binding", kStepLimitNames[int(world.lastLimits.binding)]}, {"limits", limits},
+                                 {"porousSubsteps", world.lastPorousSubsteps}}}};
   j["removed"] = removed;
   std::uint64_t rigidCount = 0;
   for (std::size_t i = 0; i < ps.size(); ++i) rigidCount += ps.rigid[i];

@@ -2,6 +2,7 @@
 // Water moving between sand particles by Darcy flow (LAD08 as reconstructed,
 // docs/model.md): pairwise, antisymmetric, positivity-limited, so
 // the stored water is conserved to rounding and never negative.
+#include <cmath>
 #include <vector>
 
 #include "silt/core/kernel.h"
@@ -42,5 +43,11 @@ void updateMaterialLaws(ParticleStore& particles, const std::vector<MaterialPara
 // The largest stable porous time step, 0.5 h^2 / (3 D), D = K (k_p + k_o) / (mu_w phi);
 // infinity without sand.
 Real porousTimeStepLimit(const std::vector<MaterialParams>& materials, const DarcyParams& params);
+
+// How many equal substeps of a step dt keep each under the limit (at least 1).
+inline int porousSubsteps(Real dt, Real limit) {
+  if (!(limit < dt)) return 1;
+  return int(std::ceil(double(dt) / double(limit)));
+}
 
 }  // namespace silt

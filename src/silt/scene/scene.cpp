@@ -41,6 +41,8 @@ OrderedJson sceneToJson(const Scene& scene) {
                      {"pressureSolver", s.pressureSolver}, {"densityTolerance", s.densityTolerance},
                      {"divergenceTolerance", s.divergenceTolerance},
                      {"maxPressureIterations", s.maxPressureIterations},
+                     {"viscositySolver", s.viscositySolver}, {"viscosityTolerance", s.viscosityTolerance},
+                     {"maxViscosityIterations", s.maxViscosityIterations},
                      {"speedOfSound", s.speedOfSound},     {"expectedMaxSpeed", s.expectedMaxSpeed},
                      {"xsph", s.xsph}, {"artificialViscosity", s.artificialViscosity},                     {"seed", s.seed},
                      {"reorderEvery", s.reorderEvery},     {"minFluidMass", s.minFluidMass}};

@@ -238,6 +238,11 @@ Scene parseScene(const OrderedJson& document, const std::string& file) {
     sim.divergenceTolerance = s.number("divergenceTolerance", sim.divergenceTolerance, 1e-6, 0.1,
                                        "in [1e-6, 0.1] (mean relative density change per step)");
     sim.maxPressureIterations = s.integer("maxPressureIterations", sim.maxPressureIterations, 1, 10000, "in [1, 10000]");
+    sim.viscositySolver = s.string("viscositySolver", sim.viscositySolver, {"explicit", "implicit"});
+    sim.viscosityTolerance = s.number("viscosityTolerance", sim.viscosityTolerance, 1e-8, 0.5,
+                                      "in [1e-8, 0.5] (residual relative to the first)");
+    sim.maxViscosityIterations =
+        s.integer("maxViscosityIterations", sim.maxViscosityIterations, 1, 10000, "in [1, 10000]");
     sim.speedOfSound = s.number("speedOfSound", sim.speedOfSound, 0, 1e5, ">= 0 (m/s; 0 = 10 x expectedMaxSpeed)");
     sim.expectedMaxSpeed = s.number("expectedMaxSpeed", sim.expectedMaxSpeed, 0, 1e4, ">= 0 (m/s; 0 = estimated)");
     sim.xsph = s.number("xsph", sim.xsph, 0, 1, "in [0, 1]");

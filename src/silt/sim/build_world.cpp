@@ -177,6 +177,13 @@ World buildWorld(const Scene& sceneIn) {
     solver.maxIterations = scene.simulation.maxPressureIterations;
     world.pressureSolver = makePressureSolver(solver);
   }
+  {
+    ViscositySolverSettings solver;
+    solver.method = scene.simulation.viscositySolver;
+    solver.tolerance = Real(scene.simulation.viscosityTolerance);
+    solver.maxIterations = scene.simulation.maxViscosityIterations;
+    world.viscositySolver = makeViscositySolver(solver);
+  }
 
   for (const auto& m : scene.materials) {
     MaterialParams mp;

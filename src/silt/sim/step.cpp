@@ -130,8 +130,16 @@ void granularStages(World& world, Real dt) {
 void porousStages(World& world, Real dt) {
   ParticleStore& ps = world.particles;
   const SimulationParams& p = world.params;
-  diffuseStoredWater(ps, world.fluidNeighbours, world.kernel, world.materials, darcyParams(p), dt, world.porous);
-  updateMaterialLaws(ps, world.materials, p.waterDensity, p.bulkVolume);
+  // The explicit Darcy exchange is stable only below its diffusion limit, so
+  // it substeps the step rather than bind it (each substep conserves water to
+  // rounding, as one step does).
+  const int substeps = porousSubsteps(dt, porousTimeStepLimit(world.materials, darcyParams(p)));
+  for (int k = 0; k < substeps; ++k) {
+    diffuseStoredWater(ps, world.fluidNeighbours, world.kernel, world.materials, darcyParams(p), dt / Real(substeps),
+                       world.porous);
+    updateMaterialLaws(ps, world.materials, p.waterDensity, p.bulkVolume);
+  }
+  world.lastPorousSubsteps = substeps;
   if (p.waterMaterial < 0) return;
   absorbWater(ps, world.fluidNeighbours, world.kernel, world.materials,
               {p.waterMaterial, p.waterDensity, p.bulkVolume, p.minFluidMass}, dt, world.absorbedFlags,
@@ -148,25 +156,30 @@ void porousStages(World& world, Real dt) {
 
 }  // namespace
 
-Real chooseTimeStep(const World& world) {
+TimeStepLimits timeStepLimits(const World& world) {
   const SimulationParams& p = world.params;
   const Extremes e = measureExtremes(world.particles);
   if (!e.finite) reportNonFinite(world);
   const Real h = p.smoothingLength;
-  Real dt = p.maxTimeStep;
-  dt = std::min(dt, world.pressureSolver->timeStepLimit(h, p.cfl, std::sqrt(e.maxSpeed2)));
-  if (e.maxAcceleration2 > 0) dt = std::min(dt, Real(0.25) * std::sqrt(h / std::sqrt(e.maxAcceleration2)));
+  TimeStepLimits limits;
+  limits.value.fill(std::numeric_limits<Real>::infinity());
+  auto set = [&limits](StepLimit which, Real value) { limits.value[std::size_t(which)] = value; };
+  set(StepLimit::MaxTimeStep, p.maxTimeStep);
+  set(StepLimit::Pressure, world.pressureSolver->timeStepLimit(h, p.cfl, std::sqrt(e.maxSpeed2)));
+  if (e.maxAcceleration2 > 0) set(StepLimit::Acceleration, Real(0.25) * std::sqrt(h / std::sqrt(e.maxAcceleration2)));
   Real maxViscosity = 0;
   for (const auto& m : world.materials) maxViscosity = std::max(maxViscosity, m.kinematicViscosity);
-  if (world.hasSand) {
-    // Mud viscosity is per particle; the porous diffusion has its own limit (docs/model.md).
+  if (world.hasSand)  // mud viscosity is per particle (docs/model.md)
     for (const auto& m : world.materials)
       if (m.isSand) maxViscosity = std::max(maxViscosity, m.kinematicViscosity + m.law.mudViscosity / m.restDensity);
-    dt = std::min(dt, porousTimeStepLimit(world.materials, darcyParams(p)));
-  }
-  if (maxViscosity > 0) dt = std::min(dt, Real(0.125) * h * h / maxViscosity);
-  return dt;
+  set(StepLimit::Viscosity, world.viscositySolver->timeStepLimit(h, maxViscosity));
+  // The first smallest, so that ties always name the same limit.
+  for (int k = 0; k < int(StepLimit::Frame); ++k)
+    if (limits.value[std::size_t(k)] < limits.chosen()) limits.binding = StepLimit(k);
+  return limits;
 }
+
+Real chooseTimeStep(const World& world) { return timeStepLimits(world).chosen(); }
 
 // One time step, the stages in the order of docs/model.md
 void step(World& world, Real dt) {
@@ -202,10 +215,13 @@ void step(World& world, Real dt) {
   computeNonPressureAccelerations(ps, world.fluidNeighbours, world.boundary, world.boundaryNeighbours, world.kernel,
                                   world.materials,
                                   {p.gravity, p.smoothingLength, world.pressureSolver->penaltySpeed(dt, p.spacing),
-                                   p.artificialViscosity});
+                                   p.artificialViscosity, world.viscositySolver->explicitTerm()});
   applyWallRepulsion(ps, world.boundary, world.boundaryNeighbours, world.materials, p.spacing,
                      world.pressureSolver->penaltySpeed(dt, p.spacing));
   lap(times.forces);
+  world.viscositySolver->apply(ps, world.fluidNeighbours, world.kernel, p.smoothingLength, dt, world.viscosityReport);
+  world.viscosityIterations += std::uint64_t(world.viscosityReport.iterations);
+  lap(times.viscosity);
   world.pressureSolver->addPressureAccelerations(fluid, dt, world.pressureReport);
   world.densityIterations += std::uint64_t(world.pressureReport.densityIterations);
   world.divergenceIterations += std::uint64_t(world.pressureReport.divergenceIterations);
@@ -237,7 +253,7 @@ std::string describeStageSplit(const StageTimes& t) {
   const double total = t.total() > 0 ? t.total() : 1;
   const std::pair<const char*, double> stages[] = {
       {"neighbours", t.neighbours}, {"porous", t.porous},           {"density", t.density},
-      {"forces", t.forces},         {"pressure", t.pressure},     {"granular", t.granular},       {"integration", t.integration},
+      {"forces", t.forces},         {"viscosity", t.viscosity},   {"pressure", t.pressure},     {"granular", t.granular},       {"integration", t.integration},
       {"emit/remove", t.emission}};
   std::string out;
   char buffer[64];
@@ -254,11 +270,13 @@ void advanceTo(World& world, double endTime) { advanceTo(world, endTime, {}); }
 bool advanceTo(World& world, double endTime, const std::function<bool()>& stop) {
   while (world.time < endTime) {
     if (stop && stop()) return false;
-    Real dt = chooseTimeStep(world);
+    TimeStepLimits limits = timeStepLimits(world);
+    Real dt = limits.chosen();
     if (dt < world.params.minTimeStep) {
       std::ostringstream s;
-      s << "the time step fell to " << dt << " s at t = " << world.time << " s, below simulation.minTimeStep = "
-        << world.params.minTimeStep << " s: the accelerations are out of bounds (the simulation is unstable)";
+      s << "the time step fell to " << dt << " s at t = " << world.time << " s (its " << kStepLimitNames[int(limits.binding)]
+        << " limit), below simulation.minTimeStep = " << world.params.minTimeStep
+        << " s: the accelerations are out of bounds (the simulation is unstable)";
       throw SimulationError(s.str());
     }
     // Land exactly on the frame time without a sliver of a step.
@@ -266,7 +284,13 @@ bool advanceTo(World& world, double endTime, const std::function<bool()>& stop) 
     const bool last = remaining <= double(dt);
     if (last) dt = Real(remaining);
     else if (remaining < 1.5 * double(dt)) dt = Real(0.5 * remaining);
+    if (dt < limits.chosen()) {
+      limits.value[std::size_t(StepLimit::Frame)] = dt;
+      limits.binding = StepLimit::Frame;
+    }
     step(world, dt);
+    world.lastLimits = limits;
+    ++world.stepsBoundBy[std::size_t(limits.binding)];
     if (last) world.time = endTime;
   }
   return true;

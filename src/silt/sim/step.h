@@ -17,7 +17,10 @@ class SimulationError : public std::runtime_error {
 };
 
 // Delta t from every stage's limit under the scene's maximum (BT07 sec. 5):
-// sound-speed CFL, force (0.25 sqrt(h/|a|)), viscosity (0.125 h^2/nu).
+// the pressure solver's (WCSPH: sound-speed CFL; DFSPH: velocity CFL), force
+// (0.25 sqrt(h/|a|)), the viscosity solver's (explicit: 0.125 h^2/nu).
+// The porous flow substeps inside its stage and binds no step.
+TimeStepLimits timeStepLimits(const World& world);
 Real chooseTimeStep(const World& world);
 
 // Neighbours; porous flow, absorption and emission; density and pressure;

@@ -1,6 +1,7 @@
 #pragma once
 // The simulated world: particles, boundaries, emitters and the constants the
 // stages read. Built from a Scene by buildWorld; advanced by step().
+#include <array>
 #include <cstdint>
 #include <memory>
 #include <vector>
@@ -13,6 +14,7 @@
 #include "silt/core/neighbour_grid.h"
 #include "silt/core/particle_store.h"
 #include "silt/fluid/pressure_solver.h"
+#include "silt/fluid/viscosity_solver.h"
 #include "silt/granular/friction.h"
 #include "silt/granular/rigid_clusters.h"
 #include "silt/porous/absorption.h"
@@ -57,11 +59,22 @@ struct StageTimes {
   double porous = 0;       // Darcy flow, absorption, emission, saturation laws
   double density = 0;      // density (DFSPH: and the divergence-free solve)
   double forces = 0;       // viscosity, gravity, wall friction and repulsion
+  double viscosity = 0;    // the implicit viscosity solve
   double pressure = 0;     // the pressure solver's force (WCSPH: Tait and the pair force; DFSPH: the density solve)
   double granular = 0;     // wall friction, stickiness, rigid test, friction stress, rigid clusters
   double integration = 0;  // velocity and position update, XSPH
   double emission = 0;     // emitters, added and removed particles
-  double total() const { return neighbours + porous + density + forces + pressure + granular + integration + emission; }
+  double total() const { return neighbours + porous + density + forces + viscosity + pressure + granular + integration + emission; }
+};
+
+// The limits that chose one step (s), and which of them was the smallest.
+// "frame": advanceTo shortened the step to land on a frame time.
+enum class StepLimit : int { MaxTimeStep, Pressure, Acceleration, Viscosity, Frame, Count };
+constexpr const char* kStepLimitNames[] = {"maxTimeStep", "pressure", "acceleration", "viscosity", "frame"};
+struct TimeStepLimits {
+  std::array<Real, std::size_t(StepLimit::Count)> value{};  // infinity where a limit does not apply
+  StepLimit binding = StepLimit::MaxTimeStep;
+  Real chosen() const { return value[std::size_t(binding)]; }
 };
 
 struct World {
@@ -69,6 +82,8 @@ struct World {
   SimulationParams params;
   std::unique_ptr<PressureSolver> pressureSolver;  // simulation.pressureSolver
   PressureSolveReport pressureReport;              // the last step's iterations and errors
+  std::unique_ptr<ViscositySolver> viscositySolver;  // simulation.viscositySolver
+  ViscositySolveReport viscosityReport;              // the last step's
   CubicSplineKernel kernel{1};
   std::vector<MaterialParams> materials;
   ParticleStore particles;
@@ -84,6 +99,10 @@ struct World {
   std::uint64_t particleSteps = 0;  // sum over steps of the particle count
   double lastTimeStep = 0;
   std::uint64_t densityIterations = 0, divergenceIterations = 0;  // pressure-solver iterations, summed over steps
+  std::uint64_t viscosityIterations = 0;  // implicit viscosity iterations, summed over steps
+  std::array<std::uint64_t, std::size_t(StepLimit::Count)> stepsBoundBy{};  // steps per binding limit, summed
+  TimeStepLimits lastLimits;  // the last step's
+  int lastPorousSubsteps = 0;   // the last step's Darcy substeps
   StageTimes times;
 
   // Scratch shared by the stages of one step.

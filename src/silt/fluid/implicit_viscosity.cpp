@@ -1,0 +1,106 @@
+#include "silt/fluid/implicit_viscosity.h"
+
+#include <cmath>
+#include <limits>
+
+#include "silt/core/ordered_sum.h"
+
+namespace silt {
+
+Real ImplicitViscositySolver::timeStepLimit(Real, Real) const { return std::numeric_limits<Real>::infinity(); }
+
+void ImplicitViscositySolver::multiply(const ParticleStore& ps, const NeighbourLists& neighbours,
+                                       const std::vector<Vec3>& u, std::vector<Vec3>& out) const {
+  const std::size_t n = ps.size();
+  const Vec3* x = ps.position.data();
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
+    Vec3 sum = ps.mass[i] * u[i];
+    for (std::uint32_t k = neighbours.begin(i); k < neighbours.end(i); ++k) {
+      const std::uint32_t j = neighbours.index[k];
+      sum -= pairTerm_[k] * (u[i] - u[j]).dot(x[i] - x[j]);
+    }
+    out[i] = sum;
+  }
+}
+
+void ImplicitViscositySolver::apply(ParticleStore& ps, const NeighbourLists& neighbours,
+                                    const CubicSplineKernel& kernel, Real smoothingLength, Real dt,
+                                    ViscositySolveReport& report) {
+  const std::size_t n = ps.size();
+  report = {};
+  pairTerm_.resize(neighbours.index.size());
+  inverseDiagonal_.resize(n);
+  solution_.resize(n);
+  residual_.resize(n);
+  preconditioned_.resize(n);
+  direction_.resize(n);
+  product_.resize(n);
+  const Vec3* x = ps.position.data();
+  const Real* m = ps.mass.data();
+  const Real* rho = ps.density.data();
+  const Real* nu = ps.viscosity.data();
+  const Real epsilon = Real(0.01) * smoothingLength * smoothingLength;
+
+  // The pair terms, the diagonal blocks, the start x_0 = v* and r_0 = b - A x_0.
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
+    Mat3 diagonal = m[i] * Mat3::Identity();
+    const Vec3 start = ps.velocity[i] + dt * ps.acceleration[i];
+    for (std::uint32_t k = neighbours.begin(i); k < neighbours.end(i); ++k) {
+      const std::uint32_t j = neighbours.index[k];
+      if (j == i) {
+        pairTerm_[k] = Vec3::Zero();
+        continue;
+      }
+      const Vec3 xij = x[i] - x[j];
+      const Real r2 = xij.squaredNorm();
+      const Real pairDensity = Real(0.5) * (rho[i] + rho[j]);
+      const Real coefficient =
+          dt * kViscosityFactor * Real(0.5) * (nu[i] + nu[j]) * m[i] * m[j] / (pairDensity * (r2 + epsilon));
+      pairTerm_[k] = coefficient * kernel.gradient(xij, std::sqrt(r2));
+      diagonal -= pairTerm_[k] * xij.transpose();
+    }
+    inverseDiagonal_[i] = diagonal.inverse();
+    solution_[i] = start;
+  }
+  multiply(ps, neighbours, solution_, product_);
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
+    residual_[i] = m[i] * solution_[i] - product_[i];  // b - A x_0, b = m v* and x_0 = v*
+    preconditioned_[i] = inverseDiagonal_[i] * residual_[i];
+    direction_[i] = preconditioned_[i];
+  }
+  auto dot = [&](const std::vector<Vec3>& a, const std::vector<Vec3>& b) {
+    return orderedSum(n, partial_, [&](std::size_t i) { return double(a[i].dot(b[i])); });
+  };
+  const double initialNorm = std::sqrt(dot(residual_, residual_));
+  double rz = dot(residual_, preconditioned_);
+  double norm = initialNorm;
+  while (initialNorm > 0 && norm > double(settings_.tolerance) * initialNorm &&
+         report.iterations < settings_.maxIterations) {
+    multiply(ps, neighbours, direction_, product_);
+    const double curvature = dot(direction_, product_);
+    if (!(curvature > 0)) break;  // the exact solution (or round-off): nothing left to descend
+    const Real alpha = Real(rz / curvature);
+#pragma omp parallel for schedule(static)
+    for (std::size_t i = 0; i < n; ++i) {
+      solution_[i] += alpha * direction_[i];
+      residual_[i] -= alpha * product_[i];
+      preconditioned_[i] = inverseDiagonal_[i] * residual_[i];
+    }
+    ++report.iterations;
+    norm = std::sqrt(dot(residual_, residual_));
+    const double rzNext = dot(residual_, preconditioned_);
+    const Real beta = Real(rzNext / rz);
+    rz = rzNext;
+#pragma omp parallel for schedule(static)
+    for (std::size_t i = 0; i < n; ++i) direction_[i] = preconditioned_[i] + beta * direction_[i];
+  }
+  report.residual = initialNorm > 0 ? norm / initialNorm : 0;
+  // The viscous velocity as an acceleration: a = (v_new - v) / dt.
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) ps.acceleration[i] = (solution_[i] - ps.velocity[i]) / dt;
+}
+
+}  // namespace silt
