@@ -76,6 +76,7 @@ add_library(silt_core STATIC
   src/silt/porous/emission.cpp
   src/silt/scene/scene.cpp
   src/silt/scene/scene_parser.cpp
+  src/silt/scene/scene_schema.cpp
   src/silt/scene/fill.cpp
   src/silt/scene/memory_estimate.cpp
   src/silt/scene/emitters.cpp

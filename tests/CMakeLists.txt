@@ -11,6 +11,7 @@ add_executable(silt_tests
   test_determinism.cpp
   test_dfsph.cpp
   test_viscosity.cpp
+  test_scene_schema.cpp
   test_hydrostatic.cpp
   test_dam_break.cpp
   test_boundaries.cpp

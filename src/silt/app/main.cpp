@@ -15,6 +15,7 @@
 #include "silt/io/checkpoint.h"
 #include "silt/render/render_run.h"
 #include "silt/scene/scene_parser.h"
+#include "silt/scene/scene_schema.h"
 #include "silt/sim/step.h"
 #include "silt/version.h"
 
@@ -195,6 +196,10 @@ int main(int argc, char** argv) {
   benchApp->add_option("--segment", bench.segment, "With --scene: simulated seconds timed (default 0.2)")
       ->check(CLI::PositiveNumber);
 
+  bool keysMarkdown = false;
+  CLI::App* keysApp = app.add_subcommand("keys", "Print the scene keys of the flat sections as docs/scene-format.md's tables");
+  keysApp->add_flag("--markdown", keysMarkdown, "Markdown tables (the default and only format)");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -202,6 +207,14 @@ int main(int argc, char** argv) {
     return code == 0 ? 0 : kExitBadInput;
   }
   if (*runApp) return runCommand(run);
+  if (*keysApp) {
+    std::printf("## simulation\n%s\n## materials\n%s\n## boundaries\n%s\n## output\n%s\n## camera\n%s",
+                silt::markdownKeyTable(silt::simulationKeys()).c_str(),
+                silt::markdownKeyTable(silt::materialKeys()).c_str(),
+                silt::markdownKeyTable(silt::boundaryKeys()).c_str(), silt::markdownKeyTable(silt::outputKeys()).c_str(),
+                silt::markdownKeyTable(silt::cameraKeys()).c_str());
+    return 0;
+  }
   if (*renderApp || *surfaceApp) {
     try {
       return *renderApp ? silt::renderRun(render) : silt::surfaceRun(surface);

@@ -2,6 +2,8 @@
 
 #include <Eigen/Geometry>
 
+#include "silt/scene/scene_schema.h"
+
 namespace silt {
 
 Vec3d Transform::apply(const Vec3d& p) const {
@@ -35,34 +37,15 @@ void writeShape(OrderedJson& out, const ShapeSpec& s) {
 OrderedJson sceneToJson(const Scene& scene) {
   OrderedJson j;
   const SimulationSpec& s = scene.simulation;
-  j["simulation"] = {{"particleSpacing", s.particleSpacing}, {"endTime", s.endTime},
-                     {"gravity", vec(s.gravity)},          {"maxTimeStep", s.maxTimeStep},
-                     {"minTimeStep", s.minTimeStep}, {"maxDensityError", s.maxDensityError},       {"cfl", s.cfl},
-                     {"pressureSolver", s.pressureSolver}, {"densityTolerance", s.densityTolerance},
-                     {"divergenceTolerance", s.divergenceTolerance},
-                     {"maxPressureIterations", s.maxPressureIterations},
-                     {"viscositySolver", s.viscositySolver}, {"viscosityTolerance", s.viscosityTolerance},
-                     {"maxViscosityIterations", s.maxViscosityIterations},
-                     {"speedOfSound", s.speedOfSound},     {"expectedMaxSpeed", s.expectedMaxSpeed},
-                     {"xsph", s.xsph}, {"artificialViscosity", s.artificialViscosity},                     {"seed", s.seed},
-                     {"reorderEvery", s.reorderEvery},     {"minFluidMass", s.minFluidMass}};
+  j["simulation"] = keysToJson(simulationKeys(), scene.simulation);
   j["domain"] = {{"min", vec(scene.domainMin)}, {"max", vec(scene.domainMax)}};
   OrderedJson materials = OrderedJson::object();
-  for (const auto& m : scene.materials)
-    if (m.type == "sand") {
-      materials[m.name] = {{"type", m.type},           {"density", m.density},   {"viscosity", m.viscosity},
-                           {"frictionAngle", m.frictionAngle}, {"cohesionDry", m.cohesionDry},
-                           {"cohesionWet", m.cohesionWet}, {"idealSaturation", m.idealSaturation},
-                           {"porosity", m.porosity}, {"permeability", m.permeability},
-                           {"capillaryPressure", m.capillaryPressure}, {"mudViscosity", m.mudViscosity},
-                           {"oversaturationPressure", m.oversaturationPressure},
-                           {"emissionThreshold", m.emissionThreshold}, {"absorptionRate", m.absorptionRate}, {"clusterRange", m.clusterRange}};
-      if (m.absorptionSpeed > 0) {  // echo the key the scene gave, not both (they exclude each other)
-        materials[m.name].erase("absorptionRate");
-        materials[m.name]["absorptionSpeed"] = m.absorptionSpeed;
-      }
-    } else
-      materials[m.name] = {{"type", m.type}, {"density", m.density}, {"viscosity", m.viscosity}};
+  for (const auto& m : scene.materials) {
+    OrderedJson o = keysToJson(materialKeys(), m, m.type == "sand");
+    // Echo the soaking key the scene gave, not both (they exclude each other).
+    if (m.type == "sand") o.erase(m.absorptionSpeed > 0 ? "absorptionRate" : "absorptionSpeed");
+    materials[m.name] = o;
+  }
   j["materials"] = materials;
   OrderedJson bodies = OrderedJson::array();
   for (const auto& b : scene.bodies) {
@@ -104,25 +87,13 @@ OrderedJson sceneToJson(const Scene& scene) {
       o["open"] = b.openFaces;
       o["slipFaces"] = b.slipFaces;
     }
-    o["friction"] = b.friction;
-    o["sandFriction"] = b.sandFriction;
-    o["stickiness"] = b.stickiness;
+    const OrderedJson keys = keysToJson(boundaryKeys(), b);
+    for (const auto& [key, value] : keys.items()) o[key] = value;
     boundaries.push_back(o);
   }
   j["boundaries"] = boundaries;
-  j["output"] = {{"fps", scene.output.fps},
-                 {"formats", scene.output.formats},
-                 {"checkpointEvery", scene.output.checkpointEvery},
-                 {"surfaces", scene.output.surfaces},
-                 {"surfaceFormats", scene.output.surfaceFormats},
-                 {"surfaceVoxel", scene.output.surfaceVoxel},
-                 {"surfaceSmoothing", scene.output.surfaceSmoothing},
-                 {"grainsPerParticle", scene.output.grainsPerParticle},
-                 {"preview", scene.output.preview}};
-  if (scene.camera.given)
-    j["camera"] = {{"position", {scene.camera.position.x(), scene.camera.position.y(), scene.camera.position.z()}},
-                   {"lookAt", {scene.camera.lookAt.x(), scene.camera.lookAt.y(), scene.camera.lookAt.z()}},
-                   {"fov", scene.camera.fov}};
+  j["output"] = keysToJson(outputKeys(), scene.output);
+  if (scene.camera.given) j["camera"] = keysToJson(cameraKeys(), scene.camera);
   return j;
 }
 

@@ -5,6 +5,9 @@
 #include <fstream>
 #include <set>
 #include <sstream>
+#include <variant>
+
+#include "silt/scene/scene_schema.h"
 
 namespace silt {
 namespace {
@@ -119,6 +122,52 @@ class ObjectReader {
 
 constexpr double kHuge = 1e30;
 
+// "in [1e-5, 10] (m)", ">= 0 (s)": what an error message says a key allows.
+template <class Section>
+std::string allowedText(const KeySpec<Section>& k) {
+  std::string range = k.range;
+  const std::string atLeast = "≥ ";
+  if (range.rfind(atLeast, 0) == 0) range = ">= " + range.substr(atLeast.size());
+  else range = "in " + range;
+  if (std::string(k.unit) != "–") range += std::string(" (") + k.unit + ")";
+  return range;
+}
+
+// Reads every key of a flat section through its schema (scene_schema.h):
+// each absent key keeps the section's default.
+template <class Section>
+void readKeys(ObjectReader& r, const std::vector<KeySpec<Section>>& keys, Section& section, bool sand = true) {
+  for (const auto& k : keys) {
+    if (k.sandOnly && !sand) continue;
+    std::visit(
+        [&](auto member) {
+          auto& value = section.*member;
+          using T = std::decay_t<decltype(value)>;
+          const std::string allowed = allowedText(k);
+          if constexpr (std::is_same_v<T, double>)
+            value = k.required ? r.requiredNumber(k.key, k.lo, k.hi, allowed.c_str())
+                               : r.number(k.key, value, k.lo, k.hi, allowed.c_str());
+          else if constexpr (std::is_same_v<T, int>)
+            value = r.integer(k.key, value, int(k.lo), int(k.hi), allowed.c_str());
+          else if constexpr (std::is_same_v<T, bool>)
+            value = r.boolean(k.key, value);
+          else if constexpr (std::is_same_v<T, std::string>)
+            value = r.string(k.key, value, k.allowed);
+          else if constexpr (std::is_same_v<T, std::vector<std::string>>) {
+            if (!r.has(k.key)) return;
+            const OrderedJson& list = r.raw(k.key);
+            std::string names;
+            for (const auto& a : k.allowed) names += (names.empty() ? "" : ", ") + ("\"" + a + "\"");
+            if (!list.is_array()) fail(r.file(), r.pathOf(k.key), describe(list), "an array of " + names);
+            value.clear();
+            for (const auto& item : list) value.push_back(r.checkedString(item, r.pathOf(k.key), k.allowed));
+          } else
+            value = r.vec3(k.key, value, k.required);
+        },
+        k.field);
+  }
+}
+
 std::string resolveMeshPath(const std::string& sceneFile, const std::string& meshFile, const std::string& path) {
   const fs::path given(meshFile);
   std::vector<fs::path> tried;
@@ -224,32 +273,7 @@ Scene parseScene(const OrderedJson& document, const std::string& file) {
   if (top.has("simulation")) {
     ObjectReader s = top.object("simulation");
     SimulationSpec& sim = scene.simulation;
-    sim.particleSpacing = s.number("particleSpacing", sim.particleSpacing, 1e-5, 10, "in [1e-5, 10] (m)");
-    sim.endTime = s.number("endTime", sim.endTime, 0, 1e7, ">= 0 (s)");
-    sim.gravity = s.vec3("gravity", sim.gravity);
-    sim.maxTimeStep = s.number("maxTimeStep", sim.maxTimeStep, 1e-9, 1, "in [1e-9, 1] (s)");
-    sim.minTimeStep = s.number("minTimeStep", sim.minTimeStep, 1e-15, 1e-2, "in [1e-15, 1e-2] (s)");
-    sim.maxDensityError =
-        s.number("maxDensityError", sim.maxDensityError, 1e-3, 100, "in [1e-3, 100] (relative to the rest density)");
-    sim.cfl = s.number("cfl", sim.cfl, 1e-3, 1, "in (0, 1]");
-    sim.pressureSolver = s.string("pressureSolver", sim.pressureSolver, {"wcsph", "dfsph"});
-    sim.densityTolerance = s.number("densityTolerance", sim.densityTolerance, 1e-6, 0.1,
-                                    "in [1e-6, 0.1] (mean relative compression)");
-    sim.divergenceTolerance = s.number("divergenceTolerance", sim.divergenceTolerance, 1e-6, 0.1,
-                                       "in [1e-6, 0.1] (mean relative density change per step)");
-    sim.maxPressureIterations = s.integer("maxPressureIterations", sim.maxPressureIterations, 1, 10000, "in [1, 10000]");
-    sim.viscositySolver = s.string("viscositySolver", sim.viscositySolver, {"explicit", "implicit"});
-    sim.viscosityTolerance = s.number("viscosityTolerance", sim.viscosityTolerance, 1e-8, 0.5,
-                                      "in [1e-8, 0.5] (residual relative to the first)");
-    sim.maxViscosityIterations =
-        s.integer("maxViscosityIterations", sim.maxViscosityIterations, 1, 10000, "in [1, 10000]");
-    sim.speedOfSound = s.number("speedOfSound", sim.speedOfSound, 0, 1e5, ">= 0 (m/s; 0 = 10 x expectedMaxSpeed)");
-    sim.expectedMaxSpeed = s.number("expectedMaxSpeed", sim.expectedMaxSpeed, 0, 1e4, ">= 0 (m/s; 0 = estimated)");
-    sim.xsph = s.number("xsph", sim.xsph, 0, 1, "in [0, 1]");
-    sim.artificialViscosity = s.number("artificialViscosity", sim.artificialViscosity, 0, 10, "in [0, 10] (alpha, BT07)");
-    sim.seed = s.integer("seed", sim.seed, 0, 2147483647, "in [0, 2147483647]");
-    sim.minFluidMass = s.number("minFluidMass", sim.minFluidMass, 0, 0.9, "in [0, 0.9] (fraction of a particle's mass)");
-    sim.reorderEvery = s.integer("reorderEvery", sim.reorderEvery, 1, 1000000, "in [1, 1000000] (steps)");
+    readKeys(s, simulationKeys(), sim);
     if (sim.minTimeStep > sim.maxTimeStep)
       fail(file, s.pathOf("minTimeStep"), std::to_string(sim.minTimeStep), "a value <= simulation.maxTimeStep");
     s.rejectUnknownKeys();
@@ -274,31 +298,14 @@ Scene parseScene(const OrderedJson& document, const std::string& file) {
       ObjectReader mr = m.object(it.key());
       MaterialSpec spec;
       spec.name = it.key();
-      spec.type = mr.string("type", "fluid", {"fluid", "sand"});
-      spec.density = mr.requiredNumber("density", 1, 1e5, "in [1, 1e5] (kg/m^3)");
-      spec.viscosity = mr.number("viscosity", spec.type == "sand" ? 0.0 : spec.viscosity, 0, 1e3,
-                                 "in [0, 1e3] (m^2/s, kinematic)");
-      if (spec.type == "sand") {
-        spec.frictionAngle = mr.number("frictionAngle", spec.frictionAngle, 0, 80, "in [0, 80] (degrees)");
-        spec.cohesionDry = mr.number("cohesionDry", spec.cohesionDry, 0, 1e7, "in [0, 1e7] (Pa)");
-        spec.cohesionWet = mr.number("cohesionWet", spec.cohesionWet, 0, 1e7, "in [0, 1e7] (Pa)");
-        spec.idealSaturation = mr.number("idealSaturation", spec.idealSaturation, 0.01, 0.99, "in [0.01, 0.99]");
-        spec.porosity = mr.number("porosity", spec.porosity, 0.01, 0.95, "in [0.01, 0.95]");
-        spec.permeability = mr.number("permeability", spec.permeability, 1e-20, 1e-3, "in [1e-20, 1e-3] (m^2)");
-        spec.capillaryPressure = mr.number("capillaryPressure", spec.capillaryPressure, 0, 1e8, "in [0, 1e8] (Pa)");
-        spec.mudViscosity = mr.number("mudViscosity", spec.mudViscosity, 0, 1e5, "in [0, 1e5] (Pa s)");
-        spec.oversaturationPressure =
-            mr.number("oversaturationPressure", spec.oversaturationPressure, 0, 1e9, "in [0, 1e9] (Pa)");
-        spec.emissionThreshold = mr.number("emissionThreshold", spec.emissionThreshold, 0, 1, "in [0, 1]");
-        if (mr.has("absorptionRate") && mr.has("absorptionSpeed"))
-          fail(file, mr.pathOf("absorptionSpeed"), "both absorptionRate and absorptionSpeed",
-               "one of them: absorptionSpeed (m/s) sets absorptionRate to absorptionSpeed / particleSpacing");
-        spec.absorptionRate = mr.number("absorptionRate", spec.absorptionRate, 0, 1e4, "in [0, 1e4] (1/s)");
-        spec.absorptionSpeed = mr.number("absorptionSpeed", spec.absorptionSpeed, 0, 100, "in [0, 100] (m/s)");
-        spec.clusterRange = mr.number("clusterRange", spec.clusterRange, 0.3, 1, "in [0.3, 1] (fraction of h_s)");
-      } else {
-        spec.clusterRange = 0;
-      }
+      spec.type = mr.string("type", spec.type, {"fluid", "sand"});
+      const bool sand = spec.type == "sand";
+      if (sand) spec.viscosity = 0;  // a sand's own viscosity; its mud viscosity comes with water
+      if (mr.has("absorptionRate") && mr.has("absorptionSpeed"))
+        fail(file, mr.pathOf("absorptionSpeed"), "both absorptionRate and absorptionSpeed",
+             "one of them: absorptionSpeed (m/s) sets absorptionRate to absorptionSpeed / particleSpacing");
+      readKeys(mr, materialKeys(), spec, sand);
+      if (!sand) spec.clusterRange = 0;
       mr.rejectUnknownKeys();
       scene.materials.push_back(spec);
     }
@@ -380,9 +387,7 @@ Scene parseScene(const OrderedJson& document, const std::string& file) {
       };
       readFaces("open", bs.openFaces);
       readFaces("slipFaces", bs.slipFaces);
-      bs.friction = b.number("friction", bs.friction, 0, 100, "in [0, 100]");
-      bs.sandFriction = b.number("sandFriction", bs.sandFriction, 0, 10, "in [0, 10] (Coulomb coefficient)");
-      bs.stickiness = b.number("stickiness", bs.stickiness, 0, 1e4, "in [0, 1e4] (m/s^2, the peak pull on damp sand)");
+      readKeys(b, boundaryKeys(), bs);
       b.rejectUnknownKeys();
       scene.boundaries.push_back(bs);
     }
@@ -390,41 +395,17 @@ Scene parseScene(const OrderedJson& document, const std::string& file) {
 
   if (top.has("output")) {
     ObjectReader o = top.object("output");
-    scene.output.fps = o.number("fps", scene.output.fps, 1e-3, 1e5, "in [1e-3, 1e5] (frames per simulated second)");
-    if (o.has("formats")) {
-      const OrderedJson& f = o.raw("formats");
-      if (!f.is_array()) fail(file, "output.formats", describe(f), "an array of \"vtu\", \"ply\"");
-      scene.output.formats.clear();
-      for (const auto& item : f) scene.output.formats.push_back(o.checkedString(item, "output.formats", {"vtu", "ply"}));
-    }
-    scene.output.checkpointEvery = int(o.number("checkpointEvery", scene.output.checkpointEvery, 0, 1e6,
-                                                "an integer in [0, 1000000] (frames between checkpoints, 0 = none)"));
-    scene.output.surfaces = o.boolean("surfaces", scene.output.surfaces);
-    if (o.has("surfaceFormats")) {
-      const OrderedJson& f = o.raw("surfaceFormats");
-      if (!f.is_array()) fail(file, "output.surfaceFormats", describe(f), "an array of \"ply\", \"obj\"");
-      scene.output.surfaceFormats.clear();
-      for (const auto& item : f)
-        scene.output.surfaceFormats.push_back(o.checkedString(item, "output.surfaceFormats", {"ply", "obj"}));
-    }
-    scene.output.surfaceVoxel =
-        o.number("surfaceVoxel", scene.output.surfaceVoxel, 0, 10, "in [0, 10] (m; 0 = particleSpacing / 2)");
+    readKeys(o, outputKeys(), scene.output);
     if (scene.output.surfaceVoxel > 0 && scene.output.surfaceVoxel < scene.simulation.particleSpacing / 8)
       fail(file, "output.surfaceVoxel", describe(o.raw("surfaceVoxel")),
            "0 or at least particleSpacing / 8 = " + std::to_string(scene.simulation.particleSpacing / 8) + " m");
-    scene.output.surfaceSmoothing = o.integer("surfaceSmoothing", scene.output.surfaceSmoothing, 0, 20, "in [0, 20]");
-    scene.output.grainsPerParticle =
-        o.integer("grainsPerParticle", scene.output.grainsPerParticle, 1, 64, "in [1, 64]");
-    scene.output.preview = o.boolean("preview", scene.output.preview);
     o.rejectUnknownKeys();
   }
 
   if (top.has("camera")) {
     ObjectReader c = top.object("camera");
     scene.camera.given = true;
-    scene.camera.position = c.vec3("position", scene.camera.position, true);
-    scene.camera.lookAt = c.vec3("lookAt", scene.camera.lookAt, true);
-    scene.camera.fov = c.number("fov", scene.camera.fov, 1, 170, "in [1, 170] (degrees, vertical)");
+    readKeys(c, cameraKeys(), scene.camera);
     if ((scene.camera.position - scene.camera.lookAt).norm() < 1e-9)
       fail(file, "camera.lookAt", describe(c.raw("lookAt")), "a point other than camera.position");
     c.rejectUnknownKeys();

@@ -1,0 +1,105 @@
+// The scene schema (scene/scene_schema.h) is the one source of the keys:
+// the docs' tables must be what it prints, the parser must accept every key
+// it lists and refuse each one out of its range, and run.json must carry
+// every key back.
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <functional>
+#include <sstream>
+
+#include "silt/scene/scene_parser.h"
+#include "silt/scene/scene_schema.h"
+#include "test_support.h"
+
+using namespace silt;
+
+namespace {
+
+// The key table that follows "## <section>" in docs/scene-format.md.
+std::string docsTable(const std::string& section) {
+  std::ifstream in(test::sourcePath("docs/scene-format.md"));
+  std::string line, table;
+  bool inSection = false;
+  while (std::getline(in, line)) {
+    if (line.rfind("## ", 0) == 0) {
+      if (inSection && !table.empty()) break;
+      inSection = line == "## " + section;
+      continue;
+    }
+    if (!inSection) continue;
+    if (line.rfind("|", 0) == 0) table += line + "\n";
+    else if (!table.empty()) break;
+  }
+  return table;
+}
+
+OrderedJson minimalScene() {
+  return OrderedJson::parse(R"({ "domain": { "min": [0, 0, 0], "max": [1, 1, 1] },
+    "materials": { "water": { "density": 1000 }, "sand": { "type": "sand", "density": 1600 } },
+    "boundaries": [ { "box": { "min": [0, 0, 0], "max": [1, 1, 1] } } ],
+    "camera": { "position": [0.5, 0.5, 3], "lookAt": [0.5, 0.5, 0.5] } })");
+}
+
+template <class Section>
+void expectEveryKeyChecked(const std::vector<KeySpec<Section>>& keys, const std::string& prefix,
+                           const std::function<OrderedJson&(OrderedJson&)>& section) {
+  for (const auto& k : keys) {
+    if (k.lo >= k.hi) continue;  // strings, vectors, booleans: their type is checked, not a range
+    const bool integer = std::holds_alternative<int Section::*>(k.field);
+    auto value = [integer](double x) { return integer ? OrderedJson(static_cast<long long>(x)) : OrderedJson(x); };
+    OrderedJson scene = minimalScene();
+    section(scene)[k.key] = value(k.hi * 2 + 1);
+    try {
+      (void)parseScene(scene, "schema-test.json");
+      ADD_FAILURE() << prefix << k.key << " = " << k.hi * 2 + 1 << " was accepted";
+    } catch (const SceneError& e) {
+      EXPECT_NE(std::string(e.what()).find(prefix + k.key + ": found"), std::string::npos) << e.what();
+    }
+    section(scene)[k.key] = value(k.lo);  // the bound itself is allowed
+    if (std::string(k.key) == "maxTimeStep") continue;  // it must stay over minTimeStep
+    EXPECT_NO_THROW((void)parseScene(scene, "schema-test.json")) << prefix << k.key << " = " << k.lo;
+  }
+}
+
+}  // namespace
+
+TEST(SceneSchema, DocsTablesAreTheSchemas) {
+  EXPECT_EQ(docsTable("simulation"), markdownKeyTable(simulationKeys()))
+      << "docs/scene-format.md, ## simulation: replace the table by the one `silt keys` prints";
+  EXPECT_EQ(docsTable("materials"), markdownKeyTable(materialKeys()))
+      << "docs/scene-format.md, ## materials: replace the table by the one `silt keys` prints";
+  EXPECT_EQ(docsTable("boundaries"), markdownKeyTable(boundaryKeys()))
+      << "docs/scene-format.md, ## boundaries: replace the table by the one `silt keys` prints";
+  EXPECT_EQ(docsTable("output"), markdownKeyTable(outputKeys()))
+      << "docs/scene-format.md, ## output: replace the table by the one `silt keys` prints";
+  EXPECT_EQ(docsTable("camera"), markdownKeyTable(cameraKeys()))
+      << "docs/scene-format.md, ## camera: replace the table by the one `silt keys` prints";
+}
+
+TEST(SceneSchema, ParserChecksEveryKeysRange) {
+  expectEveryKeyChecked<SimulationSpec>(simulationKeys(), "simulation.",
+                                        [](OrderedJson& s) -> OrderedJson& { return s["simulation"]; });
+  expectEveryKeyChecked<MaterialSpec>(materialKeys(), "materials.sand.",
+                                      [](OrderedJson& s) -> OrderedJson& { return s["materials"]["sand"]; });
+  expectEveryKeyChecked<BoundarySpec>(boundaryKeys(), "boundaries[0].",
+                                      [](OrderedJson& s) -> OrderedJson& { return s["boundaries"][0]; });
+  expectEveryKeyChecked<OutputSpec>(outputKeys(), "output.", [](OrderedJson& s) -> OrderedJson& { return s["output"]; });
+  expectEveryKeyChecked<CameraSpec>(cameraKeys(), "camera.", [](OrderedJson& s) -> OrderedJson& { return s["camera"]; });
+}
+
+TEST(SceneSchema, RunJsonCarriesEveryKey) {
+  const Scene scene = parseScene(minimalScene(), "schema-test.json");
+  const OrderedJson j = sceneToJson(scene);
+  for (const auto& k : simulationKeys()) EXPECT_TRUE(j["simulation"].contains(k.key)) << k.key;
+  for (const auto& k : materialKeys()) {
+    if (std::string(k.key) == "absorptionSpeed") continue;  // echoed only when given (it excludes absorptionRate)
+    EXPECT_TRUE(j["materials"]["sand"].contains(k.key)) << k.key;
+    EXPECT_EQ(j["materials"]["water"].contains(k.key), !k.sandOnly) << k.key;
+  }
+  for (const auto& k : boundaryKeys()) EXPECT_TRUE(j["boundaries"][0].contains(k.key)) << k.key;
+  for (const auto& k : outputKeys()) EXPECT_TRUE(j["output"].contains(k.key)) << k.key;
+  for (const auto& k : cameraKeys()) EXPECT_TRUE(j["camera"].contains(k.key)) << k.key;
+  // And it reads back to the same scene.
+  EXPECT_EQ(sceneToJson(parseScene(j, "run.json")), j);
+}
