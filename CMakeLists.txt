@@ -118,7 +118,7 @@ add_library(silt_visual STATIC
 )
 target_link_libraries(silt_visual PUBLIC silt_core OpenVDB::openvdb PNG::PNG)
 
-add_executable(silt src/silt/app/main.cpp src/silt/app/bench.cpp)
+add_executable(silt src/silt/app/main.cpp src/silt/app/bench.cpp src/silt/app/thread_policy.cpp)
 target_link_libraries(silt PRIVATE silt_visual CLI11::CLI11)
 
 if(SILT_PYTHON)

@@ -3,6 +3,7 @@ include(GoogleTest)
 
 add_executable(silt_tests
   test_main.cpp
+  ${CMAKE_SOURCE_DIR}/src/silt/app/thread_policy.cpp
   test_kernel.cpp
   test_neighbours.cpp
   test_scene.cpp

@@ -2,7 +2,10 @@
 // must not pass).
 #include <gtest/gtest.h>
 
+#include "silt/app/thread_policy.h"
+
 int main(int argc, char** argv) {
+  silt::preferShortSpinning(argv);  // as the command line: tests run side by side (ctest -j) do not crawl
   ::testing::InitGoogleTest(&argc, argv);
   const int result = RUN_ALL_TESTS();
   if (::testing::UnitTest::GetInstance()->test_to_run_count() == 0) {

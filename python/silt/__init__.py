@@ -11,7 +11,16 @@
 A bad scene raises silt.SceneError with the command line's message (file, JSON
 path, what was found, what is allowed). docs/tutorial.md has a walk-through.
 """
-from . import _silt
+import os
+
+# OpenMP's idle threads poll for 300,000 rounds before they sleep, which makes
+# silt crawl beside another job (docs/performance.md, "A shared machine").
+# libgomp reads this when the extension loads it, just below. Set your own
+# GOMP_SPINCOUNT or OMP_WAIT_POLICY before `import silt` to override it.
+if "GOMP_SPINCOUNT" not in os.environ and "OMP_WAIT_POLICY" not in os.environ:
+    os.environ["GOMP_SPINCOUNT"] = "1000"
+
+from . import _silt  # noqa: E402
 from ._silt import (CheckpointError, FrameReadError, Scene, SceneError, Simulation, SimulationError, load_scene,
                     read_frame)
 

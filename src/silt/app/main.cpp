@@ -11,6 +11,7 @@
 #include "silt/api/simulation.h"
 #include "silt/app/bench.h"
 #include "silt/app/progress.h"
+#include "silt/app/thread_policy.h"
 #include "silt/boundary/mesh.h"
 #include "silt/io/checkpoint.h"
 #include "silt/render/render_run.h"
@@ -134,6 +135,7 @@ int runCommand(const CliRunOptions& o) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  silt::preferShortSpinning(argv);
   CLI::App app{"silt: water and sand in one SPH simulation (Lenaerts & Dutre 2009 and beyond).\n"
                "Docs: docs/scene-format.md, docs/model.md. Exit codes: 0 ok, 2 bad input, 3 the physics failed."};
   app.set_version_flag("--version", std::string("silt ") + silt::kVersion + " (" + silt::kGitRevision + ")");
