@@ -1,12 +1,15 @@
 #include "silt/app/bench.h"
 
 #include <omp.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "silt/api/simulation.h"
 #include "silt/scene/scene_parser.h"
 #include "silt/sim/step.h"
 #include "silt/sim/world.h"
@@ -42,68 +45,143 @@ Scene benchScene(int particles) {
   return s;
 }
 
-nlohmann::ordered_json stageSeconds(const StageTimes& t) {
-  return {{"neighbours", t.neighbours}, {"porous", t.porous},           {"density", t.density},
-          {"forces", t.forces},         {"viscosity", t.viscosity},   {"pressure", t.pressure},     {"granular", t.granular},       {"integration", t.integration},
-          {"emission", t.emission}};
+// A dam break: a cube of water of about `particles` particles (Δx = 1 cm) at
+// one end of a tank 3.2 times its side long, 2 sides high, open at the top.
+// PLY frames at 30 fps, as a user's shot writes them.
+Scene damBreakScene(int particles) {
+  Scene s;
+  s.file = "(bench dam break)";
+  const double dx = 0.01;
+  const int side = int(std::round(std::cbrt(double(particles))));
+  const double length = side * dx;
+  s.simulation.particleSpacing = dx;
+  s.domainMin = Vec3d(-0.1, -0.1, -0.1);
+  s.domainMax = Vec3d(3.2 * length + 0.1, 2 * length + 0.1, length + 0.1);
+  MaterialSpec water;
+  water.name = "water";
+  s.materials.push_back(water);
+  BodySpec body;
+  body.shape.kind = ShapeSpec::Kind::Box;
+  body.shape.min = Vec3d(0, 0, 0);
+  body.shape.max = Vec3d(length, length, length);
+  s.bodies.push_back(body);
+  BoundarySpec tank;
+  tank.shape.kind = ShapeSpec::Kind::Box;
+  tank.shape.min = Vec3d(0, 0, 0);
+  tank.shape.max = Vec3d(3.2 * length, 2 * length, length);
+  tank.openFaces = {"+y"};
+  s.boundaries.push_back(tank);
+  s.output.fps = 30;
+  s.output.formats = {"ply"};
+  return s;
 }
+
+nlohmann::ordered_json stageSeconds(const StageTimes& t) {
+  return {{"neighbours", t.neighbours}, {"porous", t.porous},         {"density", t.density},
+          {"forces", t.forces},         {"viscosity", t.viscosity},   {"pressure", t.pressure},
+          {"granular", t.granular},     {"integration", t.integration}, {"emission", t.emission}};
+}
+
+StageTimes since(const StageTimes& now, const StageTimes& before) {
+  StageTimes d;
+  d.neighbours = now.neighbours - before.neighbours;
+  d.porous = now.porous - before.porous;
+  d.density = now.density - before.density;
+  d.forces = now.forces - before.forces;
+  d.viscosity = now.viscosity - before.viscosity;
+  d.pressure = now.pressure - before.pressure;
+  d.granular = now.granular - before.granular;
+  d.integration = now.integration - before.integration;
+  d.emission = now.emission - before.emission;
+  return d;
+}
+
+// One timed segment of a real run: Simulation::run writes its frames,
+// stats.jsonl and checkpoints into dir, as `silt run` does.
+nlohmann::ordered_json benchSegment(const Scene& base, const BenchOptions& options, int threads) {
+  Scene scene = base;
+  scene.simulation.endTime = options.from + options.segment;
+  Simulation simulation(scene);
+  simulation.setThreads(threads);
+  simulation.advanceTo(options.from);
+  const World& world = simulation.world();
+  const StageTimes timesBefore = world.times;
+  const std::uint64_t stepsBefore = world.steps;
+  const auto boundBefore = world.stepsBoundBy;
+  const std::uint64_t viscosityBefore = world.viscosityIterations, densityBefore = world.densityIterations;
+  const std::size_t particlesBefore = world.particles.size();
+
+  const bool temporary = options.outputDir.empty();
+  const std::filesystem::path dir =
+      temporary ? std::filesystem::temp_directory_path() / ("silt_bench_" + std::to_string(getpid()))
+                : std::filesystem::path(options.outputDir);
+  if (temporary) std::filesystem::remove_all(dir);
+  RunOptions run;
+  run.preview = false;
+  const RunSummary summary = simulation.run(dir.string(), run);
+  if (temporary) std::filesystem::remove_all(dir);
+
+  const double wall = summary.wallSeconds;
+  const StageTimes t = since(world.times, timesBefore);
+  const double output = std::max(0.0, wall - t.total());
+  const double perFrame = wall / (options.segment * 30);
+  const double rate = double(summary.particleSteps) / wall;
+  const std::uint64_t steps = world.steps - stepsBefore;
+  const int frames = summary.lastFrame + 1 - int(std::ceil(options.from * scene.output.fps - 1e-9));
+  std::printf("threads %d: %zu -> %zu particles, %llu steps, %d frames in %.2f s: %.2f s per frame (1/30 s), "
+              "%.3f M particle-steps/s\n  %s, output %.0f%%\n",
+              threads, particlesBefore, world.particles.size(), (unsigned long long)steps, frames, wall, perFrame,
+              rate * 1e-6, describeStageSplit(t).c_str(), 100 * output / wall);
+  // Which limit chose the steps: what a larger step must first lift.
+  nlohmann::ordered_json boundBy = nlohmann::ordered_json::object();
+  std::string bound;
+  for (std::size_t k = 0; k < boundBefore.size(); ++k) {
+    const std::uint64_t count = world.stepsBoundBy[k] - boundBefore[k];
+    boundBy[kStepLimitNames[k]] = count;
+    if (count > 0) bound += (bound.empty() ? "" : ", ") + std::string(kStepLimitNames[k]) + " " + std::to_string(count);
+  }
+  std::printf("  steps bound by: %s; %llu density, %llu viscosity iterations\n", bound.c_str(),
+              (unsigned long long)(world.densityIterations - densityBefore),
+              (unsigned long long)(world.viscosityIterations - viscosityBefore));
+  nlohmann::ordered_json stages = stageSeconds(t);
+  stages["output"] = output;
+  return {{"scene", scene.file},
+          {"threads", threads},
+          {"particles", world.particles.size()},
+          {"steps", steps},
+          {"frames", frames},
+          {"seconds", wall},
+          {"secondsPerFrame", perFrame},
+          {"particleStepsPerSecond", rate},
+          {"stepsBoundBy", boundBy},
+          {"densityIterations", world.densityIterations - densityBefore},
+          {"viscosityIterations", world.viscosityIterations - viscosityBefore},
+          {"stageSeconds", stages}};
+}
+
+int runBlockBench(const BenchOptions& options);
 
 }  // namespace
 
-int runSceneBench(const BenchOptions& options) {
-  const Scene scene = loadScene(options.sceneFile, options.sets);
+int runBench(const BenchOptions& options) {
+  if (options.block) return runBlockBench(options);
+  const Scene scene = options.sceneFile.empty() ? damBreakScene(options.particles)
+                                                : loadScene(options.sceneFile, options.sets);
+  std::printf("silt bench: %s from t = %g s for %g s simulated, as silt run runs it, %s precision\n",
+              scene.file.c_str(), options.from, options.segment, sizeof(Real) == 4 ? "float" : "double");
   nlohmann::ordered_json results = nlohmann::ordered_json::array();
-  std::printf("silt bench: %s from t = %g s for %g s simulated, %s precision\n", options.sceneFile.c_str(),
-              options.from, options.segment, sizeof(Real) == 4 ? "float" : "double");
   for (int threads : options.threads) {
-    omp_set_num_threads(threads);
-    World world = buildWorld(scene);
-    advanceTo(world, options.from);
-    world.times = StageTimes{};
-    const std::uint64_t stepsBefore = world.steps, particleStepsBefore = world.particleSteps;
-    const auto boundBefore = world.stepsBoundBy;
-    const std::uint64_t viscosityBefore = world.viscosityIterations, densityBefore = world.densityIterations;
-    const std::size_t particlesBefore = world.particles.size();
-    const double start = omp_get_wtime();
-    advanceTo(world, options.from + options.segment);
-    const double wall = omp_get_wtime() - start;
-    const double perFrame = wall / (options.segment * 30);
-    const double rate = double(world.particleSteps - particleStepsBefore) / wall;
-    const std::uint64_t steps = world.steps - stepsBefore;
-    std::printf("threads %d: %zu -> %zu particles, %llu steps in %.2f s: %.2f s per frame (1/30 s), "
-                "%.3f M particle-steps/s\n  %s\n",
-                threads, particlesBefore, world.particles.size(), (unsigned long long)steps, wall, perFrame,
-                rate * 1e-6, describeStageSplit(world.times).c_str());
-    // Which limit chose the steps: what a larger step must first lift.
-    nlohmann::ordered_json boundBy = nlohmann::ordered_json::object();
-    std::string bound;
-    for (std::size_t k = 0; k < boundBefore.size(); ++k) {
-      const std::uint64_t count = world.stepsBoundBy[k] - boundBefore[k];
-      boundBy[kStepLimitNames[k]] = count;
-      if (count > 0) bound += (bound.empty() ? "" : ", ") + std::string(kStepLimitNames[k]) + " " + std::to_string(count);
-    }
-    std::printf("  steps bound by: %s; %llu density, %llu viscosity iterations\n", bound.c_str(),
-                (unsigned long long)(world.densityIterations - densityBefore),
-                (unsigned long long)(world.viscosityIterations - viscosityBefore));
-    const StageTimes& t = world.times;
-    results.push_back({{"scene", options.sceneFile},
-                       {"threads", threads},
-                       {"particles", world.particles.size()},
-                       {"steps", steps},
-                       {"seconds", wall},
-                       {"secondsPerFrame", perFrame},
-                       {"particleStepsPerSecond", rate},
-                       {"stepsBoundBy", boundBy},
-                       {"densityIterations", world.densityIterations - densityBefore},
-                       {"viscosityIterations", world.viscosityIterations - viscosityBefore},
-                       {"stageSeconds", stageSeconds(t)}});
+    results.push_back(benchSegment(scene, options, threads));
+    const double rate = results.back()["particleStepsPerSecond"], first = results.front()["particleStepsPerSecond"];
+    if (results.size() > 1) std::printf("  %.2fx the rate with %d threads\n", rate / first, options.threads.front());
   }
   if (!options.jsonFile.empty()) std::ofstream(options.jsonFile) << results.dump(2) << "\n";
   return 0;
 }
 
-int runBench(const BenchOptions& options) {
-  if (!options.sceneFile.empty()) return runSceneBench(options);
+namespace {
+
+int runBlockBench(const BenchOptions& options) {
   const Scene scene = benchScene(options.particles);
   nlohmann::ordered_json results = nlohmann::ordered_json::array();
   std::printf("silt bench: WCSPH water block in a tank, %s precision\n", sizeof(Real) == 4 ? "float" : "double");
@@ -137,5 +215,7 @@ int runBench(const BenchOptions& options) {
   if (!options.jsonFile.empty()) std::ofstream(options.jsonFile) << results.dump(2) << "\n";
   return 0;
 }
+
+}  // namespace
 
 }  // namespace silt

@@ -185,18 +185,25 @@ int main(int argc, char** argv) {
   surfaceApp->add_flag("-q,--quiet", surface.quiet, "No progress output");
 
   silt::BenchOptions bench;
-  CLI::App* benchApp = app.add_subcommand("bench", "Measure WCSPH throughput (particle-steps per second) and the stage split");
-  benchApp->add_option("--particles", bench.particles, "Particles in the water block")->check(CLI::Range(1000, 50000000));
-  benchApp->add_option("--steps", bench.steps, "Timed steps")->check(CLI::Range(1, 100000));
-  benchApp->add_option("--warmup", bench.warmupSteps, "Untimed steps first")->check(CLI::Range(0, 100000));
+  CLI::App* benchApp = app.add_subcommand(
+      "bench", "Time a real shot as silt run runs it (a dam break, or --scene), per stage, output included");
+  benchApp->add_option("--particles", bench.particles, "Water particles in the dam break (or the --block)")
+      ->check(CLI::Range(1000, 50000000));
   benchApp->add_option("--threads", bench.threads, "Thread counts to measure, e.g. --threads 1 2")->take_all();
   benchApp->add_option("--json", bench.jsonFile, "Also write the results to this JSON file");
-  benchApp->add_option("--scene", bench.sceneFile, "Time a segment of this scene instead of the water block");
+  benchApp->add_option("--scene", bench.sceneFile, "Time a segment of this scene instead of the dam break");
   benchApp->add_option("--set", bench.sets, "Override a scene value (with --scene), as for run")->take_all();
-  benchApp->add_option("--from", bench.from, "With --scene: simulated seconds run untimed first")
-      ->check(CLI::NonNegativeNumber);
-  benchApp->add_option("--segment", bench.segment, "With --scene: simulated seconds timed (default 0.2)")
+  benchApp->add_option("--from", bench.from, "Simulated seconds run untimed first")->check(CLI::NonNegativeNumber);
+  benchApp->add_option("--segment", bench.segment, "Simulated seconds timed (default 0.05)")
       ->check(CLI::PositiveNumber);
+  benchApp->add_option("-o,--output", bench.outputDir,
+                       "Keep the timed segment's frames, stats.jsonl and checkpoints here (default: a temporary "
+                       "folder, removed after)");
+  benchApp->add_flag("--block", bench.block,
+                     "Instead: full steps of a water block at rest in a closed tank, no output (--steps, --warmup)");
+  benchApp->add_option("--steps", bench.steps, "With --block: timed steps")->check(CLI::Range(1, 100000));
+  benchApp->add_option("--warmup", bench.warmupSteps, "With --block: untimed steps first")
+      ->check(CLI::Range(0, 100000));
 
   bool keysMarkdown = false;
   CLI::App* keysApp = app.add_subcommand("keys", "Print the scene keys of the flat sections as docs/scene-format.md's tables");

@@ -36,7 +36,38 @@ void updateMaterialLaws(ParticleStore& particles, const std::vector<MaterialPara
   }
 }
 
-void diffuseStoredWater(ParticleStore& particles, const NeighbourLists& neighbours, const CubicSplineKernel& kernel,
+void computeDarcyConductance(const ParticleStore& particles, const NeighbourLists& neighbours,
+                             const CubicSplineKernel& kernel, const std::vector<MaterialParams>& materials,
+                             const DarcyParams& params, PorousScratch& scratch) {
+  const std::size_t n = particles.size();
+  scratch.conductance.resize(neighbours.index.size());
+  const Vec3* x = particles.position.data();
+  const MaterialIndex* mat = particles.material.data();
+  const Real epsilon = Real(0.01) * params.smoothingLength * params.smoothingLength;
+  const Real v2 = params.bulkVolume * params.bulkVolume;
+  // The same float expression from either side of a pair (r^2, x.grad W and the
+  // harmonic mean do not depend on the order), so the exchange stays antisymmetric.
+#pragma omp parallel for schedule(dynamic, 256)
+  for (std::size_t i = 0; i < n; ++i) {
+    const MaterialParams& mi = materials[mat[i]];
+    for (std::uint32_t k = neighbours.begin(i); k < neighbours.end(i); ++k) {
+      const std::uint32_t j = neighbours.index[k];
+      const MaterialParams& mj = materials[mat[j]];
+      if (!mi.isSand || !mj.isSand || j == i) {
+        scratch.conductance[k] = 0;
+        continue;
+      }
+      const Vec3 xij = x[i] - x[j];
+      const Real r2 = xij.squaredNorm();
+      const Real xDotGrad = xij.dot(kernel.gradient(xij, std::sqrt(r2)));
+      const Real permeability = 2 * mi.permeability * mj.permeability / (mi.permeability + mj.permeability);
+      scratch.conductance[k] = -params.waterDensity * 2 * permeability / params.waterViscosity * v2 * xDotGrad /
+                               (r2 + epsilon);
+    }
+  }
+}
+
+void diffuseStoredWater(ParticleStore& particles, const NeighbourLists& neighbours,
                         const std::vector<MaterialParams>& materials, const DarcyParams& params, Real dt,
                         PorousScratch& scratch) {
   const std::size_t n = particles.size();
@@ -46,8 +77,6 @@ void diffuseStoredWater(ParticleStore& particles, const NeighbourLists& neighbou
   scratch.active.resize(n);
   const Vec3* x = particles.position.data();
   const MaterialIndex* mat = particles.material.data();
-  const Real epsilon = Real(0.01) * params.smoothingLength * params.smoothingLength;
-  const Real v2 = params.bulkVolume * params.bulkVolume;
   // Hydraulic potential (docs/model.md): p(S) = k_p S + k_o max(0, S - 1), gravity folded in.
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < n; ++i) {
@@ -58,19 +87,13 @@ void diffuseStoredWater(ParticleStore& particles, const NeighbourLists& neighbou
                                     : 0;
   }
   // Q_ij, the same expression from either side with the sign flipped.
-  auto pairFlux = [&](std::size_t i, std::uint32_t j) -> Real {
+  auto pairFlux = [&](std::size_t i, std::uint32_t j, std::uint32_t slot) -> Real {
     // Dry pairs exchange nothing (k_r = S upwind): most of a dry pile, skipped cheaply.
     if (particles.saturation[i] <= kDrySaturation && particles.saturation[j] <= kDrySaturation) return 0;
-    const MaterialParams &mi = materials[mat[i]], &mj = materials[mat[j]];
-    const Vec3 xij = x[i] - x[j];
-    const Real r2 = xij.squaredNorm();
-    const Real xDotGrad = xij.dot(kernel.gradient(xij, std::sqrt(r2)));
-    const Real permeability = 2 * mi.permeability * mj.permeability / (mi.permeability + mj.permeability);
     const Real dPhi = scratch.potential[i] - scratch.potential[j];
     const Real donorSaturation = dPhi > 0 ? particles.saturation[i] : particles.saturation[j];
     const Real relative = std::min(Real(1), std::max(Real(0), donorSaturation));
-    return -params.waterDensity * 2 * permeability * relative / params.waterViscosity * dPhi * v2 * xDotGrad /
-           (r2 + epsilon);
+    return scratch.conductance[slot] * relative * dPhi;
   };
   // Pass 1: every pair flux of i's list, kept for pass 2, and the
   // positivity limiter of each donor from its total outflow.
@@ -94,7 +117,7 @@ void diffuseStoredWater(ParticleStore& particles, const NeighbourLists& neighbou
     }
     for (std::uint32_t k = neighbours.begin(i); k < neighbours.end(i); ++k) {
       const std::uint32_t j = neighbours.index[k];
-      const Real q = j != i && materials[mat[j]].isSand ? pairFlux(i, j) : Real(0);
+      const Real q = scratch.conductance[k] != 0 ? pairFlux(i, j, k) : Real(0);
       scratch.pairFlux[k] = q;
       out += std::max(Real(0), q);
     }
