@@ -2,6 +2,7 @@
 #include <sys/wait.h>
 
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -16,9 +17,26 @@ namespace silt::test {
 
 inline std::string sourcePath(const std::string& relative) { return std::string(SILT_SOURCE_DIR) + "/" + relative; }
 
+// SILT_TEST_SET="path=value;path=value" is applied before each test's own
+// overrides, so that the scene-based validation tests can be run with other
+// settings, e.g. "simulation.pressureSolver=dfsph;simulation.viscositySolver=implicit"
+// (docs/validation.md, "With DFSPH").
+inline std::vector<std::string> environmentOverrides() {
+  std::vector<std::string> out;
+  const char* text = std::getenv("SILT_TEST_SET");
+  if (!text) return out;
+  std::stringstream parts(text);
+  std::string part;
+  while (std::getline(parts, part, ';'))
+    if (!part.empty()) out.push_back(part);
+  return out;
+}
+
 // Loads a shipped scene with overrides and builds it, as `silt run` does.
 inline World loadWorld(const std::string& scene, const std::vector<std::string>& overrides = {}) {
-  return buildWorld(loadScene(sourcePath(scene), overrides));
+  std::vector<std::string> all = environmentOverrides();
+  all.insert(all.end(), overrides.begin(), overrides.end());
+  return buildWorld(loadScene(sourcePath(scene), all));
 }
 
 inline std::string readBytes(const std::filesystem::path& path) {

@@ -36,38 +36,39 @@ void updateMaterialLaws(ParticleStore& particles, const std::vector<MaterialPara
   }
 }
 
-void computeDarcyConductance(const ParticleStore& particles, const NeighbourLists& neighbours,
-                             const CubicSplineKernel& kernel, const std::vector<MaterialParams>& materials,
-                             const DarcyParams& params, PorousScratch& scratch) {
-  const std::size_t n = particles.size();
-  scratch.conductance.resize(neighbours.index.size());
+void startDarcyStep(std::size_t particleCount, PorousScratch& scratch) {
+  scratch.conductanceReady.assign(particleCount, 0);
+}
+
+namespace {
+// The conductance of i's neighbour slots. The same float expression from
+// either side of a pair (r^2, x.grad W and the harmonic mean do not depend on
+// the order), so the exchange stays antisymmetric.
+void computeConductance(std::size_t i, const ParticleStore& particles, const NeighbourLists& neighbours,
+                        const CubicSplineKernel& kernel, const std::vector<MaterialParams>& materials,
+                        const DarcyParams& params, std::vector<Real>& conductance) {
   const Vec3* x = particles.position.data();
   const MaterialIndex* mat = particles.material.data();
   const Real epsilon = Real(0.01) * params.smoothingLength * params.smoothingLength;
   const Real v2 = params.bulkVolume * params.bulkVolume;
-  // The same float expression from either side of a pair (r^2, x.grad W and the
-  // harmonic mean do not depend on the order), so the exchange stays antisymmetric.
-#pragma omp parallel for schedule(dynamic, 256)
-  for (std::size_t i = 0; i < n; ++i) {
-    const MaterialParams& mi = materials[mat[i]];
-    for (std::uint32_t k = neighbours.begin(i); k < neighbours.end(i); ++k) {
-      const std::uint32_t j = neighbours.index[k];
-      const MaterialParams& mj = materials[mat[j]];
-      if (!mi.isSand || !mj.isSand || j == i) {
-        scratch.conductance[k] = 0;
-        continue;
-      }
-      const Vec3 xij = x[i] - x[j];
-      const Real r2 = xij.squaredNorm();
-      const Real xDotGrad = xij.dot(kernel.gradient(xij, std::sqrt(r2)));
-      const Real permeability = 2 * mi.permeability * mj.permeability / (mi.permeability + mj.permeability);
-      scratch.conductance[k] = -params.waterDensity * 2 * permeability / params.waterViscosity * v2 * xDotGrad /
-                               (r2 + epsilon);
+  const MaterialParams& mi = materials[mat[i]];
+  for (std::uint32_t k = neighbours.begin(i); k < neighbours.end(i); ++k) {
+    const std::uint32_t j = neighbours.index[k];
+    const MaterialParams& mj = materials[mat[j]];
+    if (!mi.isSand || !mj.isSand || j == i) {
+      conductance[k] = 0;
+      continue;
     }
+    const Vec3 xij = x[i] - x[j];
+    const Real r2 = xij.squaredNorm();
+    const Real xDotGrad = xij.dot(kernel.gradient(xij, std::sqrt(r2)));
+    const Real permeability = 2 * mi.permeability * mj.permeability / (mi.permeability + mj.permeability);
+    conductance[k] = -params.waterDensity * 2 * permeability / params.waterViscosity * v2 * xDotGrad / (r2 + epsilon);
   }
 }
+}  // namespace
 
-void diffuseStoredWater(ParticleStore& particles, const NeighbourLists& neighbours,
+void diffuseStoredWater(ParticleStore& particles, const NeighbourLists& neighbours, const CubicSplineKernel& kernel,
                         const std::vector<MaterialParams>& materials, const DarcyParams& params, Real dt,
                         PorousScratch& scratch) {
   const std::size_t n = particles.size();
@@ -75,6 +76,8 @@ void diffuseStoredWater(ParticleStore& particles, const NeighbourLists& neighbou
   scratch.limiter.resize(n);
   scratch.change.resize(n);
   scratch.active.resize(n);
+  scratch.conductance.resize(neighbours.index.size());
+  if (scratch.conductanceReady.size() != n) scratch.conductanceReady.assign(n, 0);
   const Vec3* x = particles.position.data();
   const MaterialIndex* mat = particles.material.data();
   // Hydraulic potential (docs/model.md): p(S) = k_p S + k_o max(0, S - 1), gravity folded in.
@@ -114,6 +117,12 @@ void diffuseStoredWater(ParticleStore& particles, const NeighbourLists& neighbou
     if (!wet) {
       scratch.limiter[i] = 1;
       continue;
+    }
+    // Both sides of an exchanging pair are active (a wet particle makes its
+    // neighbours active), so both compute their slots in the same substep.
+    if (!scratch.conductanceReady[i]) {
+      computeConductance(i, particles, neighbours, kernel, materials, params, scratch.conductance);
+      scratch.conductanceReady[i] = 1;
     }
     for (std::uint32_t k = neighbours.begin(i); k < neighbours.end(i); ++k) {
       const std::uint32_t j = neighbours.index[k];

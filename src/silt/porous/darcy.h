@@ -18,9 +18,11 @@ struct PorousScratch {
   std::vector<double> change;  // double, so that the antisymmetric exchange sums to zero to rounding
   std::vector<Real> pairFlux;  // Q_ij per neighbour-list slot, computed once per exchange
   // Per neighbour-list slot of a sand pair, what only the positions set:
-  // -rho_w (2 Kbar / mu_w) V_i V_j (x_ij . grad W) / (r^2 + 0.01 h^2). Once per
-  // step (computeDarcyConductance), then shared by its substeps.
+  // -rho_w (2 Kbar / mu_w) V_i V_j (x_ij . grad W) / (r^2 + 0.01 h^2). Computed
+  // for a particle the first time it exchanges in a step, then shared by the
+  // step's substeps; startDarcyStep marks them all stale.
   std::vector<Real> conductance;
+  std::vector<char> conductanceReady;
   std::vector<char> active;    // 1: sand with water in it or beside it (only these exchange)
 };
 
@@ -32,16 +34,13 @@ struct DarcyParams {
   Real smoothingLength;
 };
 
-// The pairs' conductance (PorousScratch::conductance) at the present positions.
-void computeDarcyConductance(const ParticleStore& particles, const NeighbourLists& neighbours,
-                             const CubicSplineKernel& kernel, const std::vector<MaterialParams>& materials,
-                             const DarcyParams& params, PorousScratch& scratch);
+// The positions have moved: every pair conductance is stale.
+void startDarcyStep(std::size_t particleCount, PorousScratch& scratch);
 
 // Pair flux (kg/s, i -> j): Q_ij = -rho_w (2 Kbar k_r,up / mu_w)(Phi_i - Phi_j) V_i V_j
 // (x_ij . grad W)/(r^2 + 0.01 h^2), Kbar the harmonic mean, k_r,up = min(1, S_donor),
-// with the conductance computeDarcyConductance left in scratch.
 // Updates storedWater, saturation and mass of sand particles over dt.
-void diffuseStoredWater(ParticleStore& particles, const NeighbourLists& neighbours,
+void diffuseStoredWater(ParticleStore& particles, const NeighbourLists& neighbours, const CubicSplineKernel& kernel,
                         const std::vector<MaterialParams>& materials, const DarcyParams& params, Real dt,
                         PorousScratch& scratch);
 

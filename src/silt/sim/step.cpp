@@ -134,9 +134,10 @@ void porousStages(World& world, Real dt) {
   // it substeps the step rather than bind it (each substep conserves water to
   // rounding, as one step does).
   const int substeps = porousSubsteps(dt, porousTimeStepLimit(world.materials, darcyParams(p)));
-  computeDarcyConductance(ps, world.fluidNeighbours, world.kernel, world.materials, darcyParams(p), world.porous);
+  startDarcyStep(ps.size(), world.porous);
   for (int k = 0; k < substeps; ++k) {
-    diffuseStoredWater(ps, world.fluidNeighbours, world.materials, darcyParams(p), dt / Real(substeps), world.porous);
+    diffuseStoredWater(ps, world.fluidNeighbours, world.kernel, world.materials, darcyParams(p), dt / Real(substeps),
+                       world.porous);
     updateMaterialLaws(ps, world.materials, p.waterDensity, p.bulkVolume);
   }
   world.lastPorousSubsteps = substeps;
