@@ -101,10 +101,16 @@ StageTimes since(const StageTimes& now, const StageTimes& before) {
 nlohmann::ordered_json benchSegment(const Scene& base, const BenchOptions& options, int threads) {
   Scene scene = base;
   scene.simulation.endTime = options.from + options.segment;
+  const FrameSchedule schedule{scene.output.fps, scene.simulation.endTime};
+  if (schedule.timeOf(schedule.frameCount() - 1) <= options.from)
+    throw SceneError(scene.file + ": --from " + std::to_string(options.from) + " --segment " +
+                     std::to_string(options.segment) + " holds no frame time after --from (output.fps = " +
+                     std::to_string(scene.output.fps) + "); a run ends on its last frame, so give a longer --segment");
   Simulation simulation(scene);
   simulation.setThreads(threads);
   simulation.advanceTo(options.from);
   const World& world = simulation.world();
+  const double timeBefore = world.time;
   const StageTimes timesBefore = world.times;
   const std::uint64_t stepsBefore = world.steps;
   const auto boundBefore = world.stepsBoundBy;
@@ -124,13 +130,16 @@ nlohmann::ordered_json benchSegment(const Scene& base, const BenchOptions& optio
   const double wall = summary.wallSeconds;
   const StageTimes t = since(world.times, timesBefore);
   const double output = std::max(0.0, wall - t.total());
-  const double perFrame = wall / (options.segment * 30);
+  // A run ends on its last frame time, so that is where the segment ends.
+  const double simulated = world.time - timeBefore;
+  const double perFrame = wall / (simulated * 30);
   const double rate = double(summary.particleSteps) / wall;
   const std::uint64_t steps = world.steps - stepsBefore;
   const int frames = summary.lastFrame + 1 - int(std::ceil(options.from * scene.output.fps - 1e-9));
-  std::printf("threads %d: %zu -> %zu particles, %llu steps, %d frames in %.2f s: %.2f s per frame (1/30 s), "
-              "%.3f M particle-steps/s\n  %s, output %.0f%%\n",
-              threads, particlesBefore, world.particles.size(), (unsigned long long)steps, frames, wall, perFrame,
+  std::printf("threads %d: %zu -> %zu particles, %.4g s simulated in %llu steps, %d frames, in %.2f s: %.2f s per "
+              "frame (1/30 s), %.3f M particle-steps/s\n  %s, output %.0f%%\n",
+              threads, particlesBefore, world.particles.size(), simulated, (unsigned long long)steps, frames, wall,
+              perFrame,
               rate * 1e-6, describeStageSplit(t).c_str(), 100 * output / wall);
   // Which limit chose the steps: what a larger step must first lift.
   nlohmann::ordered_json boundBy = nlohmann::ordered_json::object();
@@ -150,6 +159,7 @@ nlohmann::ordered_json benchSegment(const Scene& base, const BenchOptions& optio
           {"particles", world.particles.size()},
           {"steps", steps},
           {"frames", frames},
+          {"simulatedSeconds", simulated},
           {"seconds", wall},
           {"secondsPerFrame", perFrame},
           {"particleStepsPerSecond", rate},
@@ -165,8 +175,18 @@ int runBlockBench(const BenchOptions& options);
 
 int runBench(const BenchOptions& options) {
   if (options.block) return runBlockBench(options);
-  const Scene scene = options.sceneFile.empty() ? damBreakScene(options.particles)
-                                                : loadScene(options.sceneFile, options.sets);
+  Scene scene;
+  if (options.sceneFile.empty()) {
+    // The dam break takes --set as a scene file does: through its run.json form.
+    scene = damBreakScene(options.particles);
+    if (!options.sets.empty()) {
+      OrderedJson document = sceneToJson(scene);
+      for (const auto& assignment : options.sets) applyOverride(document, assignment, scene.file);
+      scene = parseScene(document, scene.file);
+    }
+  } else {
+    scene = loadScene(options.sceneFile, options.sets);
+  }
   std::printf("silt bench: %s from t = %g s for %g s simulated, as silt run runs it, %s precision\n",
               scene.file.c_str(), options.from, options.segment, sizeof(Real) == 4 ? "float" : "double");
   nlohmann::ordered_json results = nlohmann::ordered_json::array();

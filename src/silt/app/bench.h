@@ -12,7 +12,7 @@ struct BenchOptions {
   std::string sceneFile;
   std::vector<std::string> sets;
   double from = 0;         // simulated seconds run untimed first
-  double segment = 0.05;   // simulated seconds timed
+  double segment = 2.0 / 30;  // simulated seconds timed, up to the last frame time in it
   std::string outputDir;   // where the timed segment's files go; empty: a temporary folder, removed after
   // The water block at rest in a closed tank: steps only, no output.
   bool block = false;

@@ -192,9 +192,9 @@ int main(int argc, char** argv) {
   benchApp->add_option("--threads", bench.threads, "Thread counts to measure, e.g. --threads 1 2")->take_all();
   benchApp->add_option("--json", bench.jsonFile, "Also write the results to this JSON file");
   benchApp->add_option("--scene", bench.sceneFile, "Time a segment of this scene instead of the dam break");
-  benchApp->add_option("--set", bench.sets, "Override a scene value (with --scene), as for run")->take_all();
+  benchApp->add_option("--set", bench.sets, "Override a scene value (of the dam break or --scene), as for run")->take_all();
   benchApp->add_option("--from", bench.from, "Simulated seconds run untimed first")->check(CLI::NonNegativeNumber);
-  benchApp->add_option("--segment", bench.segment, "Simulated seconds timed (default 0.05)")
+  benchApp->add_option("--segment", bench.segment, "Simulated seconds timed, up to the last frame time in them (default 2/30)")
       ->check(CLI::PositiveNumber);
   benchApp->add_option("-o,--output", bench.outputDir,
                        "Keep the timed segment's frames, stats.jsonl and checkpoints here (default: a temporary "
