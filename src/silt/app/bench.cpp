@@ -101,11 +101,7 @@ StageTimes since(const StageTimes& now, const StageTimes& before) {
 nlohmann::ordered_json benchSegment(const Scene& base, const BenchOptions& options, int threads) {
   Scene scene = base;
   scene.simulation.endTime = options.from + options.segment;
-  const FrameSchedule schedule{scene.output.fps, scene.simulation.endTime};
-  if (schedule.timeOf(schedule.frameCount() - 1) <= options.from)
-    throw SceneError(scene.file + ": --from " + std::to_string(options.from) + " --segment " +
-                     std::to_string(options.segment) + " holds no frame time after --from (output.fps = " +
-                     std::to_string(scene.output.fps) + "); a run ends on its last frame, so give a longer --segment");
+
   Simulation simulation(scene);
   simulation.setThreads(threads);
   simulation.advanceTo(options.from);
@@ -187,6 +183,11 @@ int runBench(const BenchOptions& options) {
   } else {
     scene = loadScene(options.sceneFile, options.sets);
   }
+  const FrameSchedule schedule{scene.output.fps, options.from + options.segment};
+  if (schedule.timeOf(schedule.frameCount() - 1) <= options.from)
+    throw SceneError(scene.file + ": --from " + std::to_string(options.from) + " --segment " +
+                     std::to_string(options.segment) + " holds no frame time after --from (output.fps = " +
+                     std::to_string(scene.output.fps) + "); a run ends on its last frame, so give a longer --segment");
   std::printf("silt bench: %s from t = %g s for %g s simulated, as silt run runs it, %s precision\n",
               scene.file.c_str(), options.from, options.segment, sizeof(Real) == 4 ? "float" : "double");
   nlohmann::ordered_json results = nlohmann::ordered_json::array();
