@@ -20,11 +20,10 @@ constexpr std::uint32_t kMinBulkNeighbours = 20;
 // (Pa, per wall sample) make in one step:
 // dv_i = -dt / m_i [sum_j f_ij (q_i + q_j) grad W_ij + f_i sum_b w_b (q_i + p_b / delta_0,i^2) grad W_ib],
 // delta_0 = rho_0 / m: the WCSPH solver's wall term (Akinci 2012 eq. 10 with Adami's p_b).
-void addPressureVelocity(const FluidSystem& s, const std::vector<Real>& q, const std::vector<Real>& wallPressure,
-                         Real dt, std::vector<Vec3>& velocity) {
+void addPressureVelocity(const FluidSystem& s, const PairGradients& g, const std::vector<Real>& q,
+                         const std::vector<Real>& wallPressure, Real dt, std::vector<Vec3>& velocity) {
   const ParticleStore& ps = s.particles;
   const std::size_t n = ps.size();
-  const Vec3* x = ps.position.data();
   const Real* m = ps.mass.data();
   const MaterialIndex* mat = ps.material.data();
 #pragma omp parallel for schedule(static)
@@ -37,9 +36,8 @@ void addPressureVelocity(const FluidSystem& s, const std::vector<Real>& q, const
       const std::uint32_t j = s.neighbours.index[k];
       const Real qSum = qi + q[j];
       if (j == i || qSum == 0) continue;
-      const Vec3 xij = x[i] - x[j];
       const Real fij = std::min(fi, massFraction(s.materials[mat[j]], m[j]));
-      force -= fij * qSum * s.kernel.gradient(xij, xij.norm());
+      force -= fij * qSum * g.fluid[k];
     }
     const Real rho0 = particleRestDensity(mi, m[i]);
     const Real wallScale = (m[i] / rho0) * (m[i] / rho0);  // p_b -> q_b
@@ -48,8 +46,7 @@ void addPressureVelocity(const FluidSystem& s, const std::vector<Real>& q, const
       const std::uint32_t b = s.boundaryNeighbours.index[k];
       const Real qSum = qi + wallPressure[b] * wallScale;
       if (qSum == 0) continue;
-      const Vec3 xib = x[i] - s.boundary.position[b];
-      wall += qSum * s.boundary.volume[b] * s.kernel.gradient(xib, xib.norm());
+      wall += qSum * s.boundary.volume[b] * g.wall[k];
     }
     force -= fi * (rho0 / m[i]) * wall;  // w_b = rho_0,i V_b / m_i
     velocity[i] += (dt / m[i]) * force;
@@ -105,21 +102,19 @@ void wallHydrostaticPressure(const FluidSystem& s, std::vector<Real>& wallPressu
 }
 
 // Drho_i/Dt = m_i sum_j (v_i - v_j) . grad W_ij + rho_0,i sum_b V_b v_i . grad W_ib (static walls).
-inline Real densityRate(const FluidSystem& s, std::size_t i, const std::vector<Vec3>& v) {
+inline Real densityRate(const FluidSystem& s, const PairGradients& g, std::size_t i, const std::vector<Vec3>& v) {
   const ParticleStore& ps = s.particles;
-  const Vec3 xi = ps.position[i], vi = v[i];
+  const Vec3 vi = v[i];
   Real fluid = 0;
   for (std::uint32_t k = s.neighbours.begin(i); k < s.neighbours.end(i); ++k) {
     const std::uint32_t j = s.neighbours.index[k];
     if (j == i) continue;
-    const Vec3 xij = xi - ps.position[j];
-    fluid += (vi - v[j]).dot(s.kernel.gradient(xij, xij.norm()));
+    fluid += (vi - v[j]).dot(g.fluid[k]);
   }
   Real wall = 0;
   for (std::uint32_t k = s.boundaryNeighbours.begin(i); k < s.boundaryNeighbours.end(i); ++k) {
     const std::uint32_t b = s.boundaryNeighbours.index[k];
-    const Vec3 xib = xi - s.boundary.position[b];
-    wall += s.boundary.volume[b] * vi.dot(s.kernel.gradient(xib, xib.norm()));
+    wall += s.boundary.volume[b] * vi.dot(g.wall[k]);
   }
   return ps.mass[i] * fluid + particleRestDensity(s.materials[ps.material[i]], ps.mass[i]) * wall;
 }
@@ -138,6 +133,8 @@ void DfsphSolver::computeDensity(FluidSystem& s, Real dt, PressureSolveReport& r
   const std::size_t n = ps.size();
   inverseDiagonal_.resize(n);
   bulk_.resize(n);
+  gradients_.fluid.resize(s.neighbours.index.size());
+  gradients_.wall.resize(s.boundaryNeighbours.index.size());
   const Vec3* x = ps.position.data();
   const Real* m = ps.mass.data();
   const MaterialIndex* mat = ps.material.data();
@@ -149,9 +146,13 @@ void DfsphSolver::computeDensity(FluidSystem& s, Real dt, PressureSolveReport& r
     Real squares = 0;
     for (std::uint32_t k = s.neighbours.begin(i); k < s.neighbours.end(i); ++k) {
       const std::uint32_t j = s.neighbours.index[k];
-      if (j == i) continue;
+      if (j == i) {
+        gradients_.fluid[k] = Vec3::Zero();
+        continue;
+      }
       const Vec3 xij = x[i] - x[j];
       const Vec3 gradW = s.kernel.gradient(xij, xij.norm());
+      gradients_.fluid[k] = gradW;
       const Real fij = std::min(fi, massFraction(s.materials[mat[j]], m[j]));
       fluidSum += gradW;
       fluidSumWeighted += fij * gradW;
@@ -161,7 +162,8 @@ void DfsphSolver::computeDensity(FluidSystem& s, Real dt, PressureSolveReport& r
     for (std::uint32_t k = s.boundaryNeighbours.begin(i); k < s.boundaryNeighbours.end(i); ++k) {
       const std::uint32_t b = s.boundaryNeighbours.index[k];
       const Vec3 xib = x[i] - s.boundary.position[b];
-      wall += s.boundary.volume[b] * s.kernel.gradient(xib, xib.norm());
+      gradients_.wall[k] = s.kernel.gradient(xib, xib.norm());
+      wall += s.boundary.volume[b] * gradients_.wall[k];
     }
     wall *= particleRestDensity(mi, m[i]) / m[i];
     // The wall pressure's share of q_i (through p_b) is left to the iterations.
@@ -188,7 +190,7 @@ void DfsphSolver::addPressureAccelerations(FluidSystem& s, Real dt, PressureSolv
   wallHydrostaticPressure(s, wallPressure_);
   zero_.assign(n, Real(0));
 
-  addPressureVelocity(s, zero_, wallPressure_, dt, predictedVelocity_);
+  addPressureVelocity(s, gradients_, zero_, wallPressure_, dt, predictedVelocity_);
   report.densityIterations = solve(s, dt, true, predictedVelocity_, report.densityError);
 
   // The pressure found, p = q delta^2, for the sand stages, the wall friction
@@ -214,9 +216,9 @@ Real DfsphSolver::source(const FluidSystem& s, std::size_t i, Real dt, bool dens
   if (inverseDiagonal_[i] == 0) return 0;
   if (densitySolve) {
     const Real rho0 = particleRestDensity(s.materials[ps.material[i]], ps.mass[i]);
-    return ps.density[i] + dt * densityRate(s, i, velocity) - rho0;
+    return ps.density[i] + dt * densityRate(s, gradients_, i, velocity) - rho0;
   }
-  return bulk_[i] ? dt * densityRate(s, i, velocity) : Real(0);
+  return bulk_[i] ? dt * densityRate(s, gradients_, i, velocity) : Real(0);
 }
 
 // Jacobi iterations on q, each q_i += source_i / (dt^2 D_i) >= 0 (BK17 alg. 2
@@ -244,7 +246,7 @@ int DfsphSolver::solve(FluidSystem& s, Real dt, bool densitySolve, std::vector<V
                                                             : Real(0);
   }
   extrapolateWallPressure(s, total, wallPressure_);
-  addPressureVelocity(s, total, wallPressure_, dt, velocity);
+  addPressureVelocity(s, gradients_, total, wallPressure_, dt, velocity);
 
   const double tolerance = densitySolve ? settings_.densityTolerance : settings_.divergenceTolerance;
   const int minIterations = densitySolve ? 2 : 1;
@@ -263,7 +265,7 @@ int DfsphSolver::solve(FluidSystem& s, Real dt, bool densitySolve, std::vector<V
       total[i] += increment_[i];
     }
     extrapolateWallPressure(s, increment_, wallPressure_);
-    addPressureVelocity(s, increment_, wallPressure_, dt, velocity);
+    addPressureVelocity(s, gradients_, increment_, wallPressure_, dt, velocity);
     ++iterations;
   }
 

@@ -40,6 +40,14 @@
 
 namespace silt {
 
+// grad W per neighbour-list slot at this step's positions: computed with D_i,
+// then read by every iteration of both solves (the positions do not move
+// within a step), the same values the iterations would compute.
+struct PairGradients {
+  std::vector<Vec3> fluid;  // grad W_ij per fluid slot, zero for the particle itself
+  std::vector<Vec3> wall;   // grad W_ib per wall slot
+};
+
 class DfsphSolver final : public PressureSolver {
  public:
   explicit DfsphSolver(const PressureSolverSettings& settings) : settings_(settings) {}
@@ -71,6 +79,7 @@ class DfsphSolver final : public PressureSolver {
   std::vector<double> partial_;
   std::vector<Real> wallPressure_, zero_;  // per wall sample, Pa; zeros for the q-free wall term
   std::vector<Vec3> predictedVelocity_;
+  PairGradients gradients_;
 };
 
 }  // namespace silt
