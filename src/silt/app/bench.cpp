@@ -17,18 +17,18 @@
 namespace silt {
 namespace {
 
-// A cube of water at rest in a closed tank twice its height: about
-// `particles` particles, 30-40 neighbours each.
-Scene benchScene(int particles) {
+// A cube of water of about `particles` particles (Δx = 1 cm) with its corner
+// at the origin, in a box tank from tankMin to (stretch, 2, 1) times its side;
+// the domain 10 cm larger on every side.
+Scene waterCubeInTank(int particles, const char* name, double stretch, const Vec3d& tankMin) {
   Scene s;
-  s.file = "(bench)";
+  s.file = name;
   const double dx = 0.01;
   const int side = int(std::round(std::cbrt(double(particles))));
   const double length = side * dx;
   s.simulation.particleSpacing = dx;
-  s.simulation.speedOfSound = 10 * std::sqrt(2 * 9.81 * length);
   s.domainMin = Vec3d(-0.1, -0.1, -0.1);
-  s.domainMax = Vec3d(length + 0.1, 2 * length + 0.1, length + 0.1);
+  s.domainMax = Vec3d(stretch * length + 0.1, 2 * length + 0.1, length + 0.1);
   MaterialSpec water;
   water.name = "water";
   s.materials.push_back(water);
@@ -39,38 +39,27 @@ Scene benchScene(int particles) {
   s.bodies.push_back(body);
   BoundarySpec tank;
   tank.shape.kind = ShapeSpec::Kind::Box;
-  tank.shape.min = Vec3d(-0.5 * dx, -0.5 * dx, -0.5 * dx);
-  tank.shape.max = Vec3d(length + 0.5 * dx, 2 * length, length + 0.5 * dx);
+  tank.shape.min = tankMin;
+  tank.shape.max = Vec3d(stretch * length - tankMin.x(), 2 * length, length - tankMin.z());
   s.boundaries.push_back(tank);
   return s;
 }
 
-// A dam break: a cube of water of about `particles` particles (Δx = 1 cm) at
-// one end of a tank 3.2 times its side long, 2 sides high, open at the top.
-// PLY frames at 30 fps, as a user's shot writes them.
-Scene damBreakScene(int particles) {
-  Scene s;
-  s.file = "(bench dam break)";
+// The water block: the cube at rest in a closed tank twice its height, 30-40
+// neighbours a particle.
+Scene benchScene(int particles) {
   const double dx = 0.01;
-  const int side = int(std::round(std::cbrt(double(particles))));
-  const double length = side * dx;
-  s.simulation.particleSpacing = dx;
-  s.domainMin = Vec3d(-0.1, -0.1, -0.1);
-  s.domainMax = Vec3d(3.2 * length + 0.1, 2 * length + 0.1, length + 0.1);
-  MaterialSpec water;
-  water.name = "water";
-  s.materials.push_back(water);
-  BodySpec body;
-  body.shape.kind = ShapeSpec::Kind::Box;
-  body.shape.min = Vec3d(0, 0, 0);
-  body.shape.max = Vec3d(length, length, length);
-  s.bodies.push_back(body);
-  BoundarySpec tank;
-  tank.shape.kind = ShapeSpec::Kind::Box;
-  tank.shape.min = Vec3d(0, 0, 0);
-  tank.shape.max = Vec3d(3.2 * length, 2 * length, length);
-  tank.openFaces = {"+y"};
-  s.boundaries.push_back(tank);
+  Scene s = waterCubeInTank(particles, "(bench)", 1, Vec3d(-0.5 * dx, -0.5 * dx, -0.5 * dx));
+  const double length = s.bodies[0].shape.max.y();
+  s.simulation.speedOfSound = 10 * std::sqrt(2 * 9.81 * length);
+  return s;
+}
+
+// The dam break: the cube at one end of a tank 3.2 times its side long, 2
+// sides high, open at the top, with PLY frames at 30 fps, as a user's shot.
+Scene damBreakScene(int particles) {
+  Scene s = waterCubeInTank(particles, "(bench dam break)", 3.2, Vec3d(0, 0, 0));
+  s.boundaries[0].openFaces = {"+y"};
   s.output.fps = 30;
   s.output.formats = {"ply"};
   return s;
