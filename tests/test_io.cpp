@@ -290,3 +290,34 @@ TEST(Mesh, InsideClosedMeshOfACube) {
                          Vec3d(0.5, 0.5, -0.5), Vec3d(0.5, 0.5, 1.5)})
     EXPECT_FALSE(insideClosedMesh(cube, p)) << p.transpose();
 }
+
+// `silt bench` times what `silt run` does: its default shot writes run.json,
+// a PLY frame per 1/30 s, stats.jsonl and the split with the output's share;
+// a segment without a frame time is refused before anything runs.
+TEST(Bench, DefaultShotWritesWhatARunWrites) {
+  const std::filesystem::path dir = test::freshDir("bench_shot");
+  const std::filesystem::path json = test::freshDir("bench_shot_json");
+  const test::CommandResult r = test::runSilt("bench --particles 1000 --threads 1 --segment 0.04 -o " + dir.string() +
+                                              " --json " + json.string());
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  EXPECT_TRUE(std::filesystem::exists(dir / "run.json"));
+  EXPECT_TRUE(std::filesystem::exists(dir / "particles_000000.ply"));
+  EXPECT_TRUE(std::filesystem::exists(dir / "particles_000001.ply"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "particles_000002.ply"));  // the segment ends on frame 1 (1/30 s)
+  std::ifstream stats(dir / "stats.jsonl");
+  int lines = 0;
+  for (std::string line; std::getline(stats, line);) ++lines;
+  EXPECT_EQ(lines, 2);
+  const OrderedJson result = OrderedJson::parse(test::readBytes(json))[0];
+  EXPECT_EQ(result["particles"], 1000u);
+  EXPECT_EQ(result["frames"], 2);
+  EXPECT_NEAR(result["simulatedSeconds"].get<double>(), 1.0 / 30, 1e-9);
+  EXPECT_GT(result["steps"].get<int>(), 0);
+  EXPECT_TRUE(result["stageSeconds"].contains("output"));
+  EXPECT_EQ(result["stepsBoundBy"]["pressure"].get<int>() + result["stepsBoundBy"]["frame"].get<int>(),
+            result["steps"].get<int>());  // WCSPH: the acoustic CFL, or landing on the frame
+
+  const test::CommandResult tooShort = test::runSilt("bench --particles 1000 --threads 1 --segment 0.01");
+  EXPECT_EQ(tooShort.exitCode, 2) << tooShort.output;
+  EXPECT_NE(tooShort.output.find("holds no frame time"), std::string::npos) << tooShort.output;
+}
