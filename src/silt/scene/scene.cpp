@@ -36,7 +36,6 @@ void writeShape(OrderedJson& out, const ShapeSpec& s) {
 
 OrderedJson sceneToJson(const Scene& scene) {
   OrderedJson j;
-  const SimulationSpec& s = scene.simulation;
   j["simulation"] = keysToJson(simulationKeys(), scene.simulation);
   j["domain"] = {{"min", vec(scene.domainMin)}, {"max", vec(scene.domainMax)}};
   OrderedJson materials = OrderedJson::object();

@@ -188,7 +188,7 @@ namespace {
 template <class Section>
 std::string formatDefault(const KeySpec<Section>& spec) {
   if (spec.defaultText) return spec.defaultText;
-  static const Section defaults{};
+  [[maybe_unused]] static const Section defaults{};  // GCC misses its use in the generic lambda below
   return std::visit(
       [&](auto member) -> std::string {
         const auto& value = defaults.*member;
