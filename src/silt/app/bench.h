@@ -24,8 +24,8 @@ struct BenchOptions {
 // `particles` particles in a tank open at the top, with PLY frames at 30 fps,
 // stats.jsonl and checkpoints, through the same Simulation::run. Prints
 // seconds per animation frame (1/30 s), particle-steps per second, the split
-// per stage with "output" (frames, stats, checkpoints: the wall time the
-// steps do not account for), and which limit chose the steps.
+// per stage with "output" (the wall time the timed stages do not account
+// for: frames, stats, checkpoints, and choosing each step's dt), and which limit chose the steps.
 // With sceneFile: the same for a segment of that scene.
 // With block: full steps (neighbours included) of a water block at rest, no output.
 // Returns an exit code.
