@@ -70,7 +70,9 @@ nlohmann::ordered_json frameStats(const World& world, int frame, double wallSeco
     limits[kStepLimitNames[k]] = std::isfinite(value) ? nlohmann::ordered_json(value) : nlohmann::ordered_json();
   }
   j["timeStep"] = {{"stepsBoundBy", boundBy},
-                   {"lastStep", {{"binding", kStepLimitNames[int(world.lastLimits.binding)]}, {"limits", limits},
+                   {"lastStep", {{"binding", world.steps > 0 ? nlohmann::ordered_json(kStepLimitNames[int(world.lastLimits.binding)])
+                                                              : nlohmann::ordered_json()},
+                                 {"limits", limits},
                                  {"porousSubsteps", world.lastPorousSubsteps}}}};
   j["removed"] = removed;
   std::uint64_t rigidCount = 0;

@@ -163,7 +163,6 @@ TimeStepLimits timeStepLimits(const World& world) {
   if (!e.finite) reportNonFinite(world);
   const Real h = p.smoothingLength;
   TimeStepLimits limits;
-  limits.value.fill(std::numeric_limits<Real>::infinity());
   auto set = [&limits](StepLimit which, Real value) { limits.value[std::size_t(which)] = value; };
   set(StepLimit::MaxTimeStep, p.maxTimeStep);
   set(StepLimit::Pressure, world.pressureSolver->timeStepLimit(h, p.cfl, std::sqrt(e.maxSpeed2)));

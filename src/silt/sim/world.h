@@ -2,6 +2,7 @@
 // The simulated world: particles, boundaries, emitters and the constants the
 // stages read. Built from a Scene by buildWorld; advanced by step().
 #include <array>
+#include <limits>
 #include <cstdint>
 #include <memory>
 #include <vector>
@@ -72,7 +73,8 @@ struct StageTimes {
 enum class StepLimit : int { MaxTimeStep, Pressure, Acceleration, Viscosity, Frame, Count };
 constexpr const char* kStepLimitNames[] = {"maxTimeStep", "pressure", "acceleration", "viscosity", "frame"};
 struct TimeStepLimits {
-  std::array<Real, std::size_t(StepLimit::Count)> value{};  // infinity where a limit does not apply
+  TimeStepLimits() { value.fill(std::numeric_limits<Real>::infinity()); }
+  std::array<Real, std::size_t(StepLimit::Count)> value;  // infinity where a limit does not apply
   StepLimit binding = StepLimit::MaxTimeStep;
   Real chosen() const { return value[std::size_t(binding)]; }
 };
