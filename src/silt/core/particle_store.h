@@ -15,7 +15,8 @@ struct ParticleStore {
   std::vector<Vec3> acceleration;
   std::vector<Real> mass;
   std::vector<Real> density;
-  std::vector<Real> pressure;
+  std::vector<Real> pressure;            // the pressure that acts this step, Pa (read by sand, walls, frames)
+  std::vector<Real> densityPressure;     // DFSPH: the constant-density solve's pressure, its next warm start
   std::vector<Real> divergencePressure;  // DFSPH: the divergence-free solve's pressure, its next warm start
   std::vector<MaterialIndex> material;
   std::vector<ParticleId> id;
@@ -36,7 +37,7 @@ struct ParticleStore {
   template <typename F>
   void forEachColumn(F&& f) {
     f(position); f(velocity); f(acceleration); f(mass);
-    f(density); f(pressure); f(divergencePressure); f(material); f(id); f(rigid); f(cluster);
+    f(density); f(pressure); f(densityPressure); f(divergencePressure); f(material); f(id); f(rigid); f(cluster);
     f(storedWater); f(saturation); f(cohesion); f(frictionCoefficient); f(viscosity);
   }
 
@@ -48,6 +49,7 @@ struct ParticleStore {
     mass.push_back(m);
     density.push_back(Real(0));
     pressure.push_back(Real(0));
+    densityPressure.push_back(Real(0));
     divergencePressure.push_back(Real(0));
     material.push_back(mat);
     id.push_back(nextId);

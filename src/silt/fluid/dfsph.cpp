@@ -193,23 +193,27 @@ void DfsphSolver::addPressureAccelerations(FluidSystem& s, Real dt, PressureSolv
   addPressureVelocity(s, gradients_, zero_, wallPressure_, dt, predictedVelocity_);
   report.densityIterations = solve(s, dt, true, predictedVelocity_, report.densityError);
 
-  // The pressure found, p = q delta^2, for the sand stages, the wall friction
-  // and the next warm start; the acceleration that takes v to the corrected v*.
+  // The pressure found, p = q delta^2, the next warm start; the pressure that
+  // acted in this step, for the sand stages, the wall friction and the frames,
+  // is the sum of both solves' (each is a pressure applied over dt: at rest the
+  // divergence-free solve carries most of the weight); the acceleration that
+  // takes v to the corrected v*.
   const Real invDt = Real(1) / dt;
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < n; ++i) {
     const Real delta = ps.density[i] / ps.mass[i];
-    ps.pressure[i] = total_[i] * delta * delta;
+    ps.densityPressure[i] = total_[i] * delta * delta;
+    ps.pressure[i] = ps.densityPressure[i] + ps.divergencePressure[i];
     ps.acceleration[i] = (predictedVelocity_[i] - ps.velocity[i]) * invDt;
   }
   extrapolateBoundaryPressure(s.boundary, ps.position, ps.density, ps.pressure, s.boundaryToFluid, s.kernel,
                               s.gravity);
 }
 
-// The source of particle i at the current velocities, kg/m^3 per step, never
-// negative (BK17: only compression is corrected, so pressure never pulls):
+// The compression of particle i predicted at the current velocities, kg/m^3
+// per step, before the clamp (positive: compressed):
 // density solve: rho*_i - rho_0,i with rho*_i = rho_i + dt Drho_i/Dt;
-// divergence solve: dt Drho_i/Dt, on bulk particles.
+// divergence solve: dt Drho_i/Dt on bulk particles, 0 elsewhere.
 Real DfsphSolver::source(const FluidSystem& s, std::size_t i, Real dt, bool densitySolve,
                          const std::vector<Vec3>& velocity) const {
   const ParticleStore& ps = s.particles;
@@ -221,29 +225,39 @@ Real DfsphSolver::source(const FluidSystem& s, std::size_t i, Real dt, bool dens
   return bulk_[i] ? dt * densityRate(s, gradients_, i, velocity) : Real(0);
 }
 
-// Jacobi iterations on q, each q_i += source_i / (dt^2 D_i) >= 0 (BK17 alg. 2
-// and 3), until the mean source over rho_0 is under the tolerance.
+// Relaxed, projected Jacobi iterations on q (BK17 alg. 2 and 3, in the form
+// of the reference implementation, SPlisHSPlasH): the system asks that the
+// pressure remove the compression predicted from the velocities before any
+// pressure, clamped at 0 (an expanded particle is asked for no change), so the
+// residual is r_i = s_i(v) + c_i with c_i = max(0, -s_i(v_0)); then
+// q_i <- max(0, q_i + omega r_i / (dt^2 D_i)). omega = 1/2 keeps the mode that
+// alternates from particle to particle from growing (its eigenvalue of
+// D^-1 A is near 2), and the projection lets a pressure that overshot come
+// down again, where adding only left it as noise. Until the mean max(0, r_i)
+// over rho_0 is under the tolerance.
 int DfsphSolver::solve(FluidSystem& s, Real dt, bool densitySolve, std::vector<Vec3>& velocity, double& error) {
   ParticleStore& ps = s.particles;
   const std::size_t n = ps.size();
   std::vector<Real>& total = densitySolve ? total_ : divergenceTotal_;
   total.resize(n);
   increment_.resize(n);
+  clampOffset_.resize(n);
   error = 0;
   if (n == 0) return 0;
   const Real invDt2 = Real(1) / (dt * dt);
+  constexpr Real kRelaxation = 0.5;
 
   // Warm start (BK17 sec. 4.4): half the last solve's pressure, where the
   // particle is compressed again. Halving lets a pressure that is no longer
-  // needed fade, since the iterations only add (the reference
-  // implementation's choice). The density solve keeps its pressure in
-  // particles.pressure (checkpointed); the divergence solve in its column.
-  const std::vector<Real>& last = densitySolve ? ps.pressure : ps.divergencePressure;
+  // needed fade (the reference implementation's choice). Each solve keeps its
+  // pressure in its own particle column, which a checkpoint saves.
+  const std::vector<Real>& last = densitySolve ? ps.densityPressure : ps.divergencePressure;
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < n; ++i) {
+    const Real s0 = source(s, i, dt, densitySolve, velocity);
+    clampOffset_[i] = std::max(Real(0), -s0);
     const Real delta = ps.density[i] / ps.mass[i];
-    total[i] = source(s, i, dt, densitySolve, velocity) > 0 ? Real(0.5) * std::max(Real(0), last[i]) / (delta * delta)
-                                                            : Real(0);
+    total[i] = s0 > 0 ? Real(0.5) * std::max(Real(0), last[i]) / (delta * delta) : Real(0);
   }
   extrapolateWallPressure(s, total, wallPressure_);
   addPressureVelocity(s, gradients_, total, wallPressure_, dt, velocity);
@@ -253,7 +267,7 @@ int DfsphSolver::solve(FluidSystem& s, Real dt, bool densitySolve, std::vector<V
   int iterations = 0;
   for (;;) {
 #pragma omp parallel for schedule(static)
-    for (std::size_t i = 0; i < n; ++i) increment_[i] = source(s, i, dt, densitySolve, velocity);
+    for (std::size_t i = 0; i < n; ++i) increment_[i] = source(s, i, dt, densitySolve, velocity) + clampOffset_[i];
     error = orderedSum(n, partial_, [&](std::size_t i) {
               return std::max(Real(0), increment_[i]) / particleRestDensity(s.materials[ps.material[i]], ps.mass[i]);
             }) /
@@ -261,8 +275,9 @@ int DfsphSolver::solve(FluidSystem& s, Real dt, bool densitySolve, std::vector<V
     if ((iterations >= minIterations && error <= tolerance) || iterations >= settings_.maxIterations) break;
 #pragma omp parallel for schedule(static)
     for (std::size_t i = 0; i < n; ++i) {
-      increment_[i] = std::max(Real(0), increment_[i]) * invDt2 * inverseDiagonal_[i];
-      total[i] += increment_[i];
+      const Real updated = std::max(Real(0), total[i] + kRelaxation * increment_[i] * invDt2 * inverseDiagonal_[i]);
+      increment_[i] = updated - total[i];
+      total[i] = updated;
     }
     extrapolateWallPressure(s, increment_, wallPressure_);
     addPressureVelocity(s, gradients_, increment_, wallPressure_, dt, velocity);

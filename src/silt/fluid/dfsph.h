@@ -18,16 +18,20 @@
 //   D_i = G'_i . G_i + sum_j (m_i / m_j) f_ij |grad W_ij|^2,
 //   G_i = sum_j grad W_ij + sum_b w_b grad W_ib,
 //   G'_i = sum_j f_ij grad W_ij + f_i sum_b w_b grad W_ib.
-// Both solves are Jacobi iterations that only add pressure (BK17 alg. 2
-// and 3): each adds q_i += s_i / (dt^2 D_i) for the compression s_i >= 0
-// predicted at the current velocities, then applies the pressure's velocity
-// change, until the mean s_i / rho_0,i is under the tolerance:
+// Both solves are relaxed, projected Jacobi iterations (BK17 alg. 2 and 3,
+// in the form of the reference implementation, SPlisHSPlasH): with s_i the
+// compression predicted at the current velocities and s_i^0 the one before
+// any pressure, each sets q_i <- max(0, q_i + r_i / (2 dt^2 D_i)) for the
+// residual r_i = s_i + max(0, -s_i^0), then applies the change's velocity,
+// until the mean max(0, r_i) / rho_0,i is under the tolerance:
 //   divergence-free solve, on the velocities at the step's start, bulk
-//     particles only: s_i = dt max(0, Drho_i/Dt); tolerance
+//     particles only: s_i = dt Drho_i/Dt; tolerance
 //     simulation.divergenceTolerance;
 //   constant-density solve, on the velocities after the non-pressure forces:
-//     s_i = max(0, rho_i + dt Drho_i/Dt - rho_0,i); tolerance
+//     s_i = rho_i + dt Drho_i/Dt - rho_0,i; tolerance
 //     simulation.densityTolerance.
+// The pressure that acts in the step (particles.pressure: the sand stages,
+// the wall friction, the frames) is the sum of both solves' pressures.
 // Each starts from half its last pressure (warm start, BK17 sec. 4.4), kept in
 // particle columns that a checkpoint saves. f_ij: see massFraction. Every mean
 // is summed in a fixed order, so the iteration counts do not depend on the
@@ -57,6 +61,7 @@ class DfsphSolver final : public PressureSolver {
   void prepareStart(ParticleStore& particles, const std::vector<Vec3>& walls, const Vec3& gravity, Real spacing,
                     const std::vector<MaterialParams>&) override {
     setHydrostaticPressure(particles, walls, gravity, spacing);
+    particles.densityPressure = particles.pressure;
   }
   // The penalty's stiffness 0.8 c^2 / dx^2 (boundary/wall_repulsion.h) stays
   // stable for symplectic Euler while c dt < 2.2 dx; c is capped at dx / dt.
@@ -76,6 +81,7 @@ class DfsphSolver final : public PressureSolver {
   std::vector<Real> inverseDiagonal_;  // 1 / D_i, 0 where D_i vanishes (a lone particle)
   std::vector<char> bulk_;             // enough neighbours for the divergence-free solve
   std::vector<Real> total_, divergenceTotal_, increment_;  // q summed over the iterations, and this one's
+  std::vector<Real> clampOffset_;  // c_i: lifts an expanded particle's source to 0
   std::vector<double> partial_;
   std::vector<Real> wallPressure_, zero_;  // per wall sample, Pa; zeros for the q-free wall term
   std::vector<Vec3> predictedVelocity_;

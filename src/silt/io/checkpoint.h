@@ -14,7 +14,7 @@
 
 namespace silt {
 
-inline constexpr std::uint32_t kCheckpointFormat = 2;  // 2: the divergencePressure column
+inline constexpr std::uint32_t kCheckpointFormat = 3;  // 2: the divergencePressure column; 3: densityPressure
 
 class CheckpointError : public std::runtime_error {
  public:
