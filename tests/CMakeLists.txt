@@ -12,6 +12,7 @@ add_executable(silt_tests
   test_determinism.cpp
   test_dfsph.cpp
   test_viscosity.cpp
+  test_stages.cpp
   test_scene_schema.cpp
   test_hydrostatic.cpp
   test_dam_break.cpp

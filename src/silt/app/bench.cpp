@@ -134,6 +134,7 @@ nlohmann::ordered_json benchSegment(const Scene& base, const BenchOptions& optio
     boundBy[kStepLimitNames[k]] = count;
     if (count > 0) bound += (bound.empty() ? "" : ", ") + std::string(kStepLimitNames[k]) + " " + std::to_string(count);
   }
+  std::printf("  stages: %s\n", describeStages(world.stages).c_str());
   std::printf("  steps bound by: %s; %llu density, %llu viscosity iterations\n", bound.c_str(),
               (unsigned long long)(world.densityIterations - densityBefore),
               (unsigned long long)(world.viscosityIterations - viscosityBefore));

@@ -232,6 +232,7 @@ World buildWorld(const Scene& sceneIn) {
   updateMaterialLaws(world.particles, world.materials, p.waterDensity, p.bulkVolume);
   // The bodies at rest under their weight, as the pressure solver starts from it.
   world.pressureSolver->prepareStart(world.particles, world.boundary.position, p.gravity, p.spacing, world.materials);
+  world.stages = buildStages(world);
   return world;
 }
 

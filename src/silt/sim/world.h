@@ -23,6 +23,7 @@
 #include "silt/porous/emission.h"
 #include "silt/scene/emitters.h"
 #include "silt/scene/scene.h"
+#include "silt/sim/stage.h"
 
 namespace silt {
 
@@ -86,6 +87,7 @@ struct World {
   PressureSolveReport pressureReport;              // the last step's iterations and errors
   std::unique_ptr<ViscositySolver> viscositySolver;  // simulation.viscositySolver
   ViscositySolveReport viscosityReport;              // the last step's
+  StageList stages;  // what one step runs, in order (sim/stage.h); built from the scene
   CubicSplineKernel kernel{1};
   std::vector<MaterialParams> materials;
   ParticleStore particles;
