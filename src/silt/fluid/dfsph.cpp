@@ -29,15 +29,14 @@ void addPressureVelocity(const FluidSystem& s, const PairGradients& g, const std
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < n; ++i) {
     const MaterialParams& mi = s.materials[mat[i]];
-    const Real fi = massFraction(mi, m[i]);
+    const Real fi = g.fraction[i];
     const Real qi = q[i];
     Vec3 force = Vec3::Zero();
     for (std::uint32_t k = s.neighbours.begin(i); k < s.neighbours.end(i); ++k) {
       const std::uint32_t j = s.neighbours.index[k];
       const Real qSum = qi + q[j];
-      if (j == i || qSum == 0) continue;
-      const Real fij = std::min(fi, massFraction(s.materials[mat[j]], m[j]));
-      force -= fij * qSum * g.fluid[k];
+      if (qSum == 0) continue;  // the particle itself has a zero gradient
+      force -= std::min(fi, g.fraction[j]) * qSum * g.fluid[k];
     }
     const Real rho0 = particleRestDensity(mi, m[i]);
     const Real wallScale = (m[i] / rho0) * (m[i] / rho0);  // p_b -> q_b
@@ -135,13 +134,16 @@ void DfsphSolver::computeDensity(FluidSystem& s, Real dt, PressureSolveReport& r
   bulk_.resize(n);
   gradients_.fluid.resize(s.neighbours.index.size());
   gradients_.wall.resize(s.boundaryNeighbours.index.size());
+  gradients_.fraction.resize(n);
   const Vec3* x = ps.position.data();
   const Real* m = ps.mass.data();
   const MaterialIndex* mat = ps.material.data();
 #pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) gradients_.fraction[i] = massFraction(s.materials[mat[i]], m[i]);
+#pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < n; ++i) {
     const MaterialParams& mi = s.materials[mat[i]];
-    const Real fi = massFraction(mi, m[i]);
+    const Real fi = gradients_.fraction[i];
     Vec3 fluidSum = Vec3::Zero(), fluidSumWeighted = Vec3::Zero();
     Real squares = 0;
     for (std::uint32_t k = s.neighbours.begin(i); k < s.neighbours.end(i); ++k) {
@@ -153,7 +155,7 @@ void DfsphSolver::computeDensity(FluidSystem& s, Real dt, PressureSolveReport& r
       const Vec3 xij = x[i] - x[j];
       const Vec3 gradW = s.kernel.gradient(xij, xij.norm());
       gradients_.fluid[k] = gradW;
-      const Real fij = std::min(fi, massFraction(s.materials[mat[j]], m[j]));
+      const Real fij = std::min(fi, gradients_.fraction[j]);
       fluidSum += gradW;
       fluidSumWeighted += fij * gradW;
       squares += (m[i] / m[j]) * fij * gradW.squaredNorm();

@@ -50,6 +50,7 @@ namespace silt {
 struct PairGradients {
   std::vector<Vec3> fluid;  // grad W_ij per fluid slot, zero for the particle itself
   std::vector<Vec3> wall;   // grad W_ib per wall slot
+  std::vector<Real> fraction;  // f_i per particle (massFraction), for the pair weights min(f_i, f_j)
 };
 
 class DfsphSolver final : public PressureSolver {
