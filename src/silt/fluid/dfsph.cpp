@@ -25,10 +25,8 @@ void addPressureVelocity(const FluidSystem& s, const PairGradients& g, const std
   const ParticleStore& ps = s.particles;
   const std::size_t n = ps.size();
   const Real* m = ps.mass.data();
-  const MaterialIndex* mat = ps.material.data();
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < n; ++i) {
-    const MaterialParams& mi = s.materials[mat[i]];
     const Real fi = g.fraction[i];
     const Real qi = q[i];
     Vec3 force = Vec3::Zero();
@@ -38,7 +36,7 @@ void addPressureVelocity(const FluidSystem& s, const PairGradients& g, const std
       if (qSum == 0) continue;  // the particle itself has a zero gradient
       force -= std::min(fi, g.fraction[j]) * qSum * g.fluid[k];
     }
-    const Real rho0 = particleRestDensity(mi, m[i]);
+    const Real rho0 = g.restDensity[i];
     const Real wallScale = (m[i] / rho0) * (m[i] / rho0);  // p_b -> q_b
     Vec3 wall = Vec3::Zero();
     for (std::uint32_t k = s.boundaryNeighbours.begin(i); k < s.boundaryNeighbours.end(i); ++k) {
@@ -115,7 +113,7 @@ inline Real densityRate(const FluidSystem& s, const PairGradients& g, std::size_
     const std::uint32_t b = s.boundaryNeighbours.index[k];
     wall += s.boundary.volume[b] * vi.dot(g.wall[k]);
   }
-  return ps.mass[i] * fluid + particleRestDensity(s.materials[ps.material[i]], ps.mass[i]) * wall;
+  return ps.mass[i] * fluid + g.restDensity[i] * wall;
 }
 
 }  // namespace
@@ -135,11 +133,15 @@ void DfsphSolver::computeDensity(FluidSystem& s, Real dt, PressureSolveReport& r
   gradients_.fluid.resize(s.neighbours.index.size());
   gradients_.wall.resize(s.boundaryNeighbours.index.size());
   gradients_.fraction.resize(n);
+  gradients_.restDensity.resize(n);
   const Vec3* x = ps.position.data();
   const Real* m = ps.mass.data();
   const MaterialIndex* mat = ps.material.data();
 #pragma omp parallel for schedule(static)
-  for (std::size_t i = 0; i < n; ++i) gradients_.fraction[i] = massFraction(s.materials[mat[i]], m[i]);
+  for (std::size_t i = 0; i < n; ++i) {
+    gradients_.fraction[i] = massFraction(s.materials[mat[i]], m[i]);
+    gradients_.restDensity[i] = particleRestDensity(s.materials[mat[i]], m[i]);
+  }
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < n; ++i) {
     const MaterialParams& mi = s.materials[mat[i]];
@@ -221,7 +223,7 @@ Real DfsphSolver::source(const FluidSystem& s, std::size_t i, Real dt, bool dens
   const ParticleStore& ps = s.particles;
   if (inverseDiagonal_[i] == 0) return 0;
   if (densitySolve) {
-    const Real rho0 = particleRestDensity(s.materials[ps.material[i]], ps.mass[i]);
+    const Real rho0 = gradients_.restDensity[i];
     return ps.density[i] + dt * densityRate(s, gradients_, i, velocity) - rho0;
   }
   return bulk_[i] ? dt * densityRate(s, gradients_, i, velocity) : Real(0);
@@ -271,7 +273,7 @@ int DfsphSolver::solve(FluidSystem& s, Real dt, bool densitySolve, std::vector<V
 #pragma omp parallel for schedule(static)
     for (std::size_t i = 0; i < n; ++i) increment_[i] = source(s, i, dt, densitySolve, velocity) + clampOffset_[i];
     error = orderedSum(n, partial_, [&](std::size_t i) {
-              return std::max(Real(0), increment_[i]) / particleRestDensity(s.materials[ps.material[i]], ps.mass[i]);
+              return std::max(Real(0), increment_[i]) / gradients_.restDensity[i];
             }) /
             double(n);
     if ((iterations >= minIterations && error <= tolerance) || iterations >= settings_.maxIterations) break;

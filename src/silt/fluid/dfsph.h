@@ -51,6 +51,7 @@ struct PairGradients {
   std::vector<Vec3> fluid;  // grad W_ij per fluid slot, zero for the particle itself
   std::vector<Vec3> wall;   // grad W_ib per wall slot
   std::vector<Real> fraction;  // f_i per particle (massFraction), for the pair weights min(f_i, f_j)
+  std::vector<Real> restDensity;  // rho_0,i per particle
 };
 
 class DfsphSolver final : public PressureSolver {
