@@ -83,6 +83,7 @@ add_library(silt_core STATIC
   src/silt/sim/build_world.cpp
   src/silt/sim/step.cpp
   src/silt/sim/stages.cpp
+  src/silt/sim/settle.cpp
   src/silt/sim/domain.cpp
   src/silt/sim/run.cpp
   src/silt/io/atomic_file.cpp

@@ -7,6 +7,7 @@
 // out instead of aliasing into the sample.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "silt/fluid/density.h"
@@ -131,4 +132,50 @@ TEST(Forces, LightWaterParticleIsNotShotOut) {
   EXPECT_LT(momentum.norm(), 1e-5 * scale) << "pair forces cancel";
   EXPECT_LE(light.acceleration[corner].norm(), 1.01 * full.acceleration[corner].norm());
   EXPECT_GT(light.acceleration[corner].norm(), 0.2 * full.acceleration[corner].norm()) << "but it is still pushed";
+}
+
+namespace {
+// The interior pressure gradient over rho_0 g: a least-squares line of p
+// against height, over the particles 2h from the walls, the floor and the
+// surface (the 99.5th-percentile height) of scenes/hydrostatic.json's tank.
+double interiorGradientOverRhoG(const World& w) {
+  const ParticleStore& ps = w.particles;
+  const double h2 = 2 * w.params.smoothingLength;
+  std::vector<double> heights;
+  for (const auto& x : ps.position) heights.push_back(x[1]);
+  std::sort(heights.begin(), heights.end());
+  const double top = heights[std::size_t(0.995 * double(heights.size() - 1))];
+  double n = 0, sy = 0, sp = 0, syy = 0, syp = 0;
+  for (std::size_t i = 0; i < ps.size(); ++i) {
+    const Vec3 x = ps.position[i];
+    if (x[0] < h2 || x[0] > 0.2 - h2 || x[2] < h2 || x[2] > 0.1 - h2 || x[1] < h2 || x[1] > top - h2) continue;
+    const double y = x[1], p = ps.pressure[i];
+    n += 1, sy += y, sp += p, syy += y * y, syp += y * p;
+  }
+  const double slope = (n * syp - sy * sp) / (n * syy - sy * sy);
+  return -slope / (1000 * 9.81);
+}
+}  // namespace
+
+// A quiet start (simulation.settleTime): the WCSPH tank, settled for 0.5 s,
+// holds its interior pressure gradient within 3 % of rho_0 g in every frame
+// at 20 fps from the first, where the lattice start rings acoustically (period
+// 4H/c ~ 0.05 s) and frames swing by more than that for a second.
+TEST(Validation, SettledTankHoldsRhoGInEveryFrame) {
+  World settled = test::loadWorld("scenes/hydrostatic.json", {"simulation.settleTime=0.5"});
+  World lattice = test::loadWorld("scenes/hydrostatic.json");
+  EXPECT_GT(settled.settleSteps, 0u);
+  EXPECT_EQ(settled.time, 0.0);
+  EXPECT_EQ(settled.steps, 0u);
+  double worstSettled = 0, worstLattice = 0;
+  for (int frame = 1; frame <= 10; ++frame) {
+    advanceTo(settled, 0.05 * frame);
+    advanceTo(lattice, 0.05 * frame);
+    worstSettled = std::max(worstSettled, std::abs(interiorGradientOverRhoG(settled) - 1));
+    worstLattice = std::max(worstLattice, std::abs(interiorGradientOverRhoG(lattice) - 1));
+  }
+  RecordProperty("worstSettled", std::to_string(worstSettled));
+  RecordProperty("worstLattice", std::to_string(worstLattice));
+  EXPECT_LT(worstSettled, 0.03);
+  EXPECT_GT(worstLattice, 0.03);  // the start that settling replaces
 }

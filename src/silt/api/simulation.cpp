@@ -17,7 +17,7 @@
 
 namespace silt {
 
-Simulation::Simulation(const Scene& scene) : world_(buildWorld(scene)) {}
+Simulation::Simulation(const Scene& scene, bool settle) : world_(buildWorld(scene, settle)) {}
 
 Simulation Simulation::fromFile(const std::string& file, const std::vector<std::string>& overrides) {
   return Simulation(loadScene(file, overrides));
@@ -32,7 +32,7 @@ Simulation Simulation::fromJson(const OrderedJson& document, const std::string& 
 
 Simulation Simulation::resume(const std::string& runDir, const std::vector<std::string>& overrides) {
   // The resolved scene of the stopped run, then its evolving state.
-  Simulation sim(loadRunScene(runDir + "/run.json", overrides));
+  Simulation sim(loadRunScene(runDir + "/run.json", overrides), false);
   sim.nextFrame_ = readCheckpoint(runDir + "/checkpoint.silt", sim.world_) + 1;
   sim.resumed_ = true;
   return sim;

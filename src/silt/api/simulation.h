@@ -43,8 +43,9 @@ struct RunSummary {
 
 class Simulation {
  public:
-  // Builds the world of a validated scene. Throws SceneError or MeshError.
-  explicit Simulation(const Scene& scene);
+  // Builds the world of a validated scene (settled for its
+  // simulation.settleTime, unless settle is false). Throws SceneError or MeshError.
+  explicit Simulation(const Scene& scene, bool settle = true);
   // A scene file (JSON); overrides are "path=value" strings as for `silt run --set`.
   static Simulation fromFile(const std::string& file, const std::vector<std::string>& overrides = {});
   // A scene document already in memory; name stands for the file in messages

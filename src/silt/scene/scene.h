@@ -89,6 +89,7 @@ struct SimulationSpec {
   double particleSpacing = 0.01;
   double endTime = 1;
   Vec3d gravity{0, -9.81, 0};
+  double settleTime = 0;  // s: the bodies settle, damped, before t = 0 (sim/settle.h)
   double maxTimeStep = 1e-3;
   double minTimeStep = 1e-8;
   double maxDensityError = 0.5;  // a particle denser than (1 + this) rho_0 stops the run (exit 3)

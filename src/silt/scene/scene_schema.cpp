@@ -12,6 +12,10 @@ const std::vector<KeySpec<SimulationSpec>>& simulationKeys() {
        "Δx, the lattice spacing of bodies and emitters. The kernel support is h_s = 2Δx"},
       {"endTime", "s", &S::endTime, 0, 1e7, "≥ 0", {}, "simulated time"},
       {"gravity", "m/s²", &S::gravity, 0, 0, "any", {}, ""},
+      {"settleTime", "s", &S::settleTime, 0, 100, "[0, 100]", {},
+       "before t = 0 the bodies settle for this long under gravity, with damped velocities, no emitters and no "
+       "water flow, and the shot starts at rest from the packing they reach, without the lattice start's "
+       "acoustic ringing. Bodies not held by walls flow meanwhile (docs/model.md, \"A quiet start\")"},
       {"maxTimeStep", "s", &S::maxTimeStep, 1e-9, 1, "[1e-9, 1]", {}, "upper bound of the adaptive Δt"},
       {"minTimeStep", "s", &S::minTimeStep, 1e-15, 1e-2, "[1e-15, 1e-2]", {},
        "if Δt falls below it, the run stops with exit code 3"},

@@ -8,6 +8,7 @@
 #include "silt/scene/fill.h"
 #include "silt/scene/memory_estimate.h"
 #include "silt/scene/scene_parser.h"
+#include "silt/sim/settle.h"
 #include "silt/sim/world.h"
 
 namespace silt {
@@ -80,7 +81,7 @@ double estimateMaxSpeed(const Scene& scene, const ParticleStore& particles) {
 
 }  // namespace
 
-World buildWorld(const Scene& sceneIn) {
+World buildWorld(const Scene& sceneIn, bool settle) {
   World world;
   world.scene = sceneIn;
   Scene& scene = world.scene;
@@ -233,6 +234,7 @@ World buildWorld(const Scene& sceneIn) {
   // The bodies at rest under their weight, as the pressure solver starts from it.
   world.pressureSolver->prepareStart(world.particles, world.boundary.position, p.gravity, p.spacing, world.materials);
   world.stages = buildStages(world);
+  if (settle) silt::settle(world, scene.simulation.settleTime);
   return world;
 }
 

@@ -33,8 +33,10 @@ using StageList = std::vector<std::unique_ptr<Stage>>;
 
 // The stages that world's scene needs, in the order of docs/model.md. Reads
 // world.params, hasSand, hasStickyWalls and the solvers; keeps no reference
-// to world, so the world can move.
-StageList buildStages(const World& world);
+// to world, so the world can move. Settling (sim/settle.h) leaves out what
+// adds, removes or moves water: the Darcy flow, absorption, the sand's and the
+// emitters' emission, and the domain's removal.
+StageList buildStages(const World& world, bool settling = false);
 
 // "neighbours, material laws, density, ..." in order.
 std::string describeStages(const StageList& stages);

@@ -317,12 +317,12 @@ class EmitRemoveStage final : public Stage {
 
 }  // namespace
 
-StageList buildStages(const World& world) {
+StageList buildStages(const World& world, bool settling) {
   StageList stages;
   auto add = [&stages](auto stage) { stages.push_back(std::make_unique<decltype(stage)>(stage)); };
   const bool hasWater = world.params.waterMaterial >= 0;
   add(NeighbourStage{});
-  if (world.hasSand) {
+  if (world.hasSand && !settling) {
     add(DarcyFlowStage{});
     if (hasWater) {
       add(AbsorptionStage{});
@@ -343,7 +343,7 @@ StageList buildStages(const World& world) {
   }
   if (world.params.xsph > 0) add(XsphStage{});
   add(PositionStage{});
-  add(EmitRemoveStage{});
+  if (!settling) add(EmitRemoveStage{});
   return stages;
 }
 

@@ -107,6 +107,7 @@ struct World {
   std::array<std::uint64_t, std::size_t(StepLimit::Count)> stepsBoundBy{};  // steps per binding limit, summed
   TimeStepLimits lastLimits;  // the last step's
   int lastPorousSubsteps = 0;   // the last step's Darcy substeps
+  std::uint64_t settleSteps = 0;  // steps of the settling before t = 0 (sim/settle.h)
   StageTimes times;
 
   // Scratch shared by the stages of one step.
@@ -124,8 +125,10 @@ struct World {
   int clusterCount = 0;
 };
 
-// Builds the initial state: lattice bodies, boundary samples, emitters.
-// Throws SceneError or MeshError on bad input, before anything is written.
-World buildWorld(const Scene& scene);
+// Builds the initial state: lattice bodies, boundary samples, emitters, and
+// settles the bodies for simulation.settleTime unless settle is false (a run
+// resumed from its checkpoint). Throws SceneError or MeshError on bad input,
+// before anything is written.
+World buildWorld(const Scene& scene, bool settle = true);
 
 }  // namespace silt
