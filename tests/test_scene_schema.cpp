@@ -37,6 +37,12 @@ std::string docsTable(const std::string& section) {
 OrderedJson minimalScene() {
   return OrderedJson::parse(R"({ "domain": { "min": [0, 0, 0], "max": [1, 1, 1] },
     "materials": { "water": { "density": 1000 }, "sand": { "type": "sand", "density": 1600 } },
+    "bodies": [ { "material": "water", "box": { "min": [0.1, 0.1, 0.1], "max": [0.2, 0.2, 0.2] } },
+                { "material": "sand", "box": { "min": [0.5, 0.1, 0.1], "max": [0.6, 0.2, 0.2] } } ],
+    "emitters": [ { "material": "water", "type": "jet", "center": [0.5, 0.8, 0.5], "direction": [0, -1, 0],
+                    "radius": 0.02, "speed": 1, "end": 5 },
+                  { "material": "water", "type": "rain", "box": { "min": [0, 0.9, 0], "max": [1, 1, 1] },
+                    "rate": 10, "end": 5 } ],
     "boundaries": [ { "box": { "min": [0, 0, 0], "max": [1, 1, 1] } } ],
     "camera": { "position": [0.5, 0.5, 3], "lookAt": [0.5, 0.5, 0.5] } })");
 }
@@ -69,6 +75,12 @@ TEST(SceneSchema, DocsTablesAreTheSchemas) {
       << "docs/scene-format.md, ## simulation: replace the table by the one `silt keys` prints";
   EXPECT_EQ(docsTable("materials"), markdownKeyTable(materialKeys()))
       << "docs/scene-format.md, ## materials: replace the table by the one `silt keys` prints";
+  EXPECT_EQ(docsTable("bodies"), markdownKeyTable(bodyKeys()))
+      << "docs/scene-format.md, ## bodies: replace the table by the one `silt keys` prints";
+  EXPECT_EQ(docsTable("emitters: jet"), markdownKeyTable(jetKeys()))
+      << "docs/scene-format.md, ## emitters: jet: replace the table by the one `silt keys` prints";
+  EXPECT_EQ(docsTable("emitters: rain"), markdownKeyTable(rainKeys()))
+      << "docs/scene-format.md, ## emitters: rain: replace the table by the one `silt keys` prints";
   EXPECT_EQ(docsTable("boundaries"), markdownKeyTable(boundaryKeys()))
       << "docs/scene-format.md, ## boundaries: replace the table by the one `silt keys` prints";
   EXPECT_EQ(docsTable("output"), markdownKeyTable(outputKeys()))
@@ -86,6 +98,12 @@ TEST(SceneSchema, ParserChecksEveryKeysRange) {
                                       [](OrderedJson& s) -> OrderedJson& { return s["boundaries"][0]; });
   expectEveryKeyChecked<OutputSpec>(outputKeys(), "output.", [](OrderedJson& s) -> OrderedJson& { return s["output"]; });
   expectEveryKeyChecked<CameraSpec>(cameraKeys(), "camera.", [](OrderedJson& s) -> OrderedJson& { return s["camera"]; });
+  expectEveryKeyChecked<BodySpec>(bodyKeys(), "bodies[1].",
+                                  [](OrderedJson& s) -> OrderedJson& { return s["bodies"][1]; });
+  expectEveryKeyChecked<EmitterSpec>(jetKeys(), "emitters[0].",
+                                     [](OrderedJson& s) -> OrderedJson& { return s["emitters"][0]; });
+  expectEveryKeyChecked<EmitterSpec>(rainKeys(), "emitters[1].",
+                                     [](OrderedJson& s) -> OrderedJson& { return s["emitters"][1]; });
 }
 
 TEST(SceneSchema, RunJsonCarriesEveryKey) {
@@ -100,6 +118,12 @@ TEST(SceneSchema, RunJsonCarriesEveryKey) {
   for (const auto& k : boundaryKeys()) EXPECT_TRUE(j["boundaries"][0].contains(k.key)) << k.key;
   for (const auto& k : outputKeys()) EXPECT_TRUE(j["output"].contains(k.key)) << k.key;
   for (const auto& k : cameraKeys()) EXPECT_TRUE(j["camera"].contains(k.key)) << k.key;
+  for (const auto& k : bodyKeys()) {
+    EXPECT_TRUE(j["bodies"][1].contains(k.key)) << k.key;
+    EXPECT_EQ(j["bodies"][0].contains(k.key), !k.sandOnly) << k.key;
+  }
+  for (const auto& k : jetKeys()) EXPECT_TRUE(j["emitters"][0].contains(k.key)) << k.key;
+  for (const auto& k : rainKeys()) EXPECT_TRUE(j["emitters"][1].contains(k.key)) << k.key;
   // And it reads back to the same scene.
   EXPECT_EQ(sceneToJson(parseScene(j, "run.json")), j);
 }

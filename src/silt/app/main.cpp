@@ -206,7 +206,7 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0, 100000));
 
   bool keysMarkdown = false;
-  CLI::App* keysApp = app.add_subcommand("keys", "Print the scene keys of the flat sections as docs/scene-format.md's tables");
+  CLI::App* keysApp = app.add_subcommand("keys", "Print the scene keys as docs/scene-format.md's tables");
   keysApp->add_flag("--markdown", keysMarkdown, "Markdown tables (the default and only format)");
 
   try {
@@ -217,9 +217,11 @@ int main(int argc, char** argv) {
   }
   if (*runApp) return runCommand(run);
   if (*keysApp) {
-    std::printf("## simulation\n%s\n## materials\n%s\n## boundaries\n%s\n## output\n%s\n## camera\n%s",
+    std::printf("## simulation\n%s\n## materials\n%s\n## bodies\n%s\n## emitters: jet\n%s\n## emitters: rain\n%s\n"
+                "## boundaries\n%s\n## output\n%s\n## camera\n%s",
                 silt::markdownKeyTable(silt::simulationKeys()).c_str(),
-                silt::markdownKeyTable(silt::materialKeys()).c_str(),
+                silt::markdownKeyTable(silt::materialKeys()).c_str(), silt::markdownKeyTable(silt::bodyKeys()).c_str(),
+                silt::markdownKeyTable(silt::jetKeys()).c_str(), silt::markdownKeyTable(silt::rainKeys()).c_str(),
                 silt::markdownKeyTable(silt::boundaryKeys()).c_str(), silt::markdownKeyTable(silt::outputKeys()).c_str(),
                 silt::markdownKeyTable(silt::cameraKeys()).c_str());
     return 0;

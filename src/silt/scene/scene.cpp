@@ -51,8 +51,7 @@ OrderedJson sceneToJson(const Scene& scene) {
     OrderedJson o;
     o["material"] = scene.materials[b.material].name;
     writeShape(o, b.shape);
-    o["velocity"] = vec(b.velocity);
-    if (scene.materials[b.material].type == "sand") o["saturation"] = b.saturation;
+    o.update(keysToJson(bodyKeys(), b, scene.materials[b.material].type == "sand"));
     bodies.push_back(o);
   }
   j["bodies"] = bodies;
@@ -62,19 +61,12 @@ OrderedJson sceneToJson(const Scene& scene) {
     o["material"] = scene.materials[e.material].name;
     if (e.kind == EmitterSpec::Kind::Jet) {
       o["type"] = "jet";
-      o["center"] = vec(e.center);
-      o["direction"] = vec(e.direction);
-      o["radius"] = e.radius;
-      o["speed"] = e.speed;
+      o.update(keysToJson(jetKeys(), e));
     } else {
       o["type"] = "rain";
       o["box"] = {{"min", vec(e.boxMin)}, {"max", vec(e.boxMax)}};
-      o["rate"] = e.rate;
-      o["dropRadius"] = e.dropRadius;
-      o["velocity"] = vec(e.dropVelocity);
+      o.update(keysToJson(rainKeys(), e));
     }
-    o["start"] = e.start;
-    o["end"] = e.end;
     emitters.push_back(o);
   }
   j["emitters"] = emitters;

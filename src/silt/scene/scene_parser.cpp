@@ -319,12 +319,10 @@ Scene parseScene(const OrderedJson& document, const std::string& file) {
       BodySpec body;
       body.material = readMaterialName(b, scene.materials);
       body.shape = readShape(b, false);
-      body.velocity = b.vec3("velocity", body.velocity);
-      if (b.has("saturation")) {
-        if (scene.materials[body.material].type != "sand")
-          fail(file, b.pathOf("saturation"), describe(b.raw("saturation")), "a saturation only on a sand body");
-        body.saturation = b.number("saturation", 0, 0, 2, "in [0, 2] (above 1: oversaturated, the excess drains and is emitted)");
-      }
+      const bool sand = scene.materials[body.material].type == "sand";
+      if (b.has("saturation") && !sand)
+        fail(file, b.pathOf("saturation"), describe(b.raw("saturation")), "a saturation only on a sand body");
+      readKeys(b, bodyKeys(), body, sand);
       b.rejectUnknownKeys();
       scene.bodies.push_back(body);
     }
@@ -339,24 +337,18 @@ Scene parseScene(const OrderedJson& document, const std::string& file) {
       em.material = readMaterialName(e, scene.materials);
       if (!e.has("type")) fail(file, e.pathOf("type"), "nothing", "one of \"jet\", \"rain\"");
       const std::string type = e.string("type", "jet", {"jet", "rain"});
-      em.start = e.number("start", 0, 0, kHuge, ">= 0 (s)");
-      em.end = e.number("end", scene.simulation.endTime, 0, kHuge, ">= 0 (s)");
-      if (em.end < em.start) fail(file, e.pathOf("end"), std::to_string(em.end), "end >= start");
+      em.end = scene.simulation.endTime;  // the default of "end"
       if (type == "jet") {
         em.kind = EmitterSpec::Kind::Jet;
-        em.center = e.vec3("center", em.center, true);
-        em.direction = e.vec3("direction", em.direction, true);
+        readKeys(e, jetKeys(), em);
         if (em.direction.norm() < 1e-12) fail(file, e.pathOf("direction"), "a zero vector", "a non-zero direction");
         em.direction.normalize();
-        em.radius = e.requiredNumber("radius", 1e-6, 100, "in [1e-6, 100] (m)");
-        em.speed = e.requiredNumber("speed", 1e-6, 1e4, "in [1e-6, 1e4] (m/s)");
       } else {
         em.kind = EmitterSpec::Kind::Rain;
         readBox(e, "box", em.boxMin, em.boxMax);
-        em.rate = e.requiredNumber("rate", 0, 1e9, ">= 0 (drops per second)");
-        em.dropRadius = e.number("dropRadius", em.dropRadius, 1e-6, 10, "in [1e-6, 10] (m)");
-        em.dropVelocity = e.vec3("velocity", em.dropVelocity);
+        readKeys(e, rainKeys(), em);
       }
+      if (em.end < em.start) fail(file, e.pathOf("end"), std::to_string(em.end), "end >= start");
       e.rejectUnknownKeys();
       scene.emitters.push_back(em);
     }

@@ -4,6 +4,9 @@
 #include <cmath>
 
 namespace silt {
+namespace {
+constexpr double kHugeValue = 1e30;  // "≥ 0": no upper bound
+}  // namespace
 
 const std::vector<KeySpec<SimulationSpec>>& simulationKeys() {
   using S = SimulationSpec;
@@ -113,6 +116,49 @@ const std::vector<KeySpec<MaterialSpec>>& materialKeys() {
   return keys;
 }
 
+const std::vector<KeySpec<BodySpec>>& bodyKeys() {
+  using B = BodySpec;
+  static const std::vector<KeySpec<B>> keys = {
+      {"velocity", "m/s", &B::velocity, 0, 0, "any", {}, "the body's initial velocity"},
+      {"saturation", "–", &B::saturation, 0, 2, "[0, 2]", {},
+       "sand bodies: the initial saturation S of the pores (above 1: oversaturated, the excess drains and is "
+       "emitted)",
+       nullptr, true},
+  };
+  return keys;
+}
+
+const std::vector<KeySpec<EmitterSpec>>& jetKeys() {
+  using E = EmitterSpec;
+  static const std::vector<KeySpec<E>> keys = {
+      {"start", "s", &E::start, 0, kHugeValue, "≥ 0", {}, "when it starts emitting"},
+      {"end", "s", &E::end, 0, kHugeValue, "≥ 0", {}, "when it stops (≥ start)", "`simulation.endTime`"},
+      {"center", "m", &E::center, 0, 0, "any", {}, "the centre of the nozzle's disc", nullptr, false, true},
+      {"direction", "–", &E::direction, 0, 0, "not zero", {}, "the jet's direction (normalized)", nullptr, false,
+       true},
+      {"radius", "m", &E::radius, 1e-6, 100, "[1e-6, 100]", {}, "the nozzle's radius", nullptr, false, true},
+      {"speed", "m/s", &E::speed, 1e-6, 1e4, "[1e-6, 1e4]", {},
+       "the stream's speed. The jet emits a lattice disc layer each time the previous layer has moved Δx, so the "
+       "stream is continuous: the flux is ρ · (disc lattice area) · speed",
+       nullptr, false, true},
+  };
+  return keys;
+}
+
+const std::vector<KeySpec<EmitterSpec>>& rainKeys() {
+  using E = EmitterSpec;
+  static const std::vector<KeySpec<E>> keys = {
+      {"start", "s", &E::start, 0, kHugeValue, "≥ 0", {}, "when it starts emitting"},
+      {"end", "s", &E::end, 0, kHugeValue, "≥ 0", {}, "when it stops (≥ start)", "`simulation.endTime`"},
+      {"rate", "1/s", &E::rate, 0, 1e9, "[0, 1e9]", {},
+       "drops per second, each starting at a uniform random place (from `simulation.seed`) in the emitter's `box`",
+       nullptr, false, true},
+      {"dropRadius", "m", &E::dropRadius, 1e-6, 10, "[1e-6, 10]", {}, "each drop is the lattice sphere of this radius (at least one particle)"},
+      {"velocity", "m/s", &E::dropVelocity, 0, 0, "any", {}, "the drops' initial velocity"},
+  };
+  return keys;
+}
+
 const std::vector<KeySpec<BoundarySpec>>& boundaryKeys() {
   using B = BoundarySpec;
   static const std::vector<KeySpec<B>> keys = {
@@ -192,6 +238,7 @@ namespace {
 template <class Section>
 std::string formatDefault(const KeySpec<Section>& spec) {
   if (spec.defaultText) return spec.defaultText;
+  if (spec.required) return "required";
   [[maybe_unused]] static const Section defaults{};  // GCC misses its use in the generic lambda below
   return std::visit(
       [&](auto member) -> std::string {
@@ -254,6 +301,8 @@ OrderedJson keysToJson(const std::vector<KeySpec<Section>>& keys, const Section&
 SILT_SCHEMA_SECTION(SimulationSpec)
 SILT_SCHEMA_SECTION(MaterialSpec)
 SILT_SCHEMA_SECTION(BoundarySpec)
+SILT_SCHEMA_SECTION(BodySpec)
+SILT_SCHEMA_SECTION(EmitterSpec)
 SILT_SCHEMA_SECTION(OutputSpec)
 SILT_SCHEMA_SECTION(CameraSpec)
 #undef SILT_SCHEMA_SECTION

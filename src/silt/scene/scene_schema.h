@@ -33,6 +33,9 @@ struct KeySpec {
 const std::vector<KeySpec<SimulationSpec>>& simulationKeys();
 const std::vector<KeySpec<MaterialSpec>>& materialKeys();
 const std::vector<KeySpec<BoundarySpec>>& boundaryKeys();  // the keys besides the shape and its faces
+const std::vector<KeySpec<BodySpec>>& bodyKeys();          // the keys besides the material and the shape
+const std::vector<KeySpec<EmitterSpec>>& jetKeys();        // "type": "jet", besides the material
+const std::vector<KeySpec<EmitterSpec>>& rainKeys();       // "type": "rain", besides the material and its box
 const std::vector<KeySpec<OutputSpec>>& outputKeys();
 const std::vector<KeySpec<CameraSpec>>& cameraKeys();
 
