@@ -145,6 +145,14 @@ PYBIND11_MODULE(_silt, m) {
       .def_property_readonly("frame_count", [](const silt::Simulation& s) { return s.schedule().frameCount(); })
       .def_property_readonly("next_frame", &silt::Simulation::nextFrame)
       .def_property_readonly("steps", [](const silt::Simulation& s) { return s.world().steps; })
+      .def_property_readonly(
+          "stages",
+          [](const silt::Simulation& s) {
+            std::vector<std::string> names;
+            for (const auto& stage : s.world().stages) names.push_back(stage->name());
+            return names;
+          },
+          "The stages one step runs, in order: what the scene needs (sim/stage.h)")
       .def_property_readonly("particle_count", [](const silt::Simulation& s) { return s.world().particles.size(); })
       .def_property_readonly("threads", &silt::Simulation::threads)
       .def_property_readonly("scene", &silt::Simulation::scene, py::return_value_policy::copy)

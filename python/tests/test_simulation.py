@@ -136,3 +136,18 @@ def test_run_after_advancing_by_hand_writes_only_the_frames_ahead(cli_run, tmp_p
     assert not (tmp_path / "particles_000001.ply").exists()
     for name in FRAME_FILES[2:]:
         assert (tmp_path / name).read_bytes() == (cli_run / name).read_bytes(), name
+
+
+def test_the_stage_list_follows_the_scene():
+    # Sand and water: the porous and granular stages are there; a settling
+    # start leaves the simulation at t = 0 at rest.
+    sim = small_simulation()
+    assert sim.stages[0] == "neighbours" and sim.stages[-1] == "emit and remove"
+    assert {"darcy flow", "absorption", "granular stress", "rigid clusters"} <= set(sim.stages)
+    water = silt.Simulation(silt.load_scene(str(REPO / "scenes/dam_break.json"),
+                                            overrides={"simulation.particleSpacing": 0.02}), threads=1)
+    assert "darcy flow" not in water.stages and "granular stress" not in water.stages
+    settled = silt.Simulation(silt.load_scene(str(REPO / "scenes/hydrostatic.json"),
+                                              overrides={"simulation.settleTime": 0.05}), threads=1)
+    assert settled.time == 0 and settled.steps == 0
+    assert np.all(settled.particles["velocity"] == 0)
