@@ -114,7 +114,9 @@ TEST(Checkpoint, InterruptedAndResumedRunMatchesUninterrupted) {
       last = line;
     }
     EXPECT_EQ(lines, frames);
-    if (!c.mustHappen.empty()) EXPECT_GT(nlohmann::json::parse(last)["water"][c.mustHappen].get<double>(), 0) << last;
+    if (!c.mustHappen.empty()) {
+      EXPECT_GT(nlohmann::json::parse(last)["water"][c.mustHappen].get<double>(), 0) << last;
+    }
   }
 }
 
@@ -164,13 +166,20 @@ TEST(Checkpoint, KilledRunsLeaveOnlyCompleteFiles) {
       if (p.extension() == ".tmp" || p.string().find(".tmp") != std::string::npos) continue;  // never renamed into place
       const std::string bytes = readBytes(p);
       SCOPED_TRACE(p.string());
-      if (p.extension() == ".ply") EXPECT_TRUE(plyIsWhole(bytes));
-      if (p.extension() == ".vtu" || p.extension() == ".pvd")
+      if (p.extension() == ".ply") {
+        EXPECT_TRUE(plyIsWhole(bytes));
+      }
+      if (p.extension() == ".vtu" || p.extension() == ".pvd") {
         EXPECT_NE(bytes.find("</VTKFile>", bytes.size() > 20 ? bytes.size() - 20 : 0), std::string::npos);
-      if (p.filename() == "run.json") EXPECT_NO_THROW((void)nlohmann::json::parse(bytes));
+      }
+      if (p.filename() == "run.json") {
+        EXPECT_NO_THROW({ const auto parsed = nlohmann::json::parse(bytes); (void)parsed; });
+      }
       if (p.filename() == "stats.jsonl") {
         std::istringstream lines(bytes);
-        for (std::string line; std::getline(lines, line);) EXPECT_NO_THROW((void)nlohmann::json::parse(line));
+        for (std::string line; std::getline(lines, line);) {
+          EXPECT_NO_THROW({ const auto parsed = nlohmann::json::parse(line); (void)parsed; });
+        }
         EXPECT_TRUE(bytes.empty() || bytes.back() == '\n');
       }
       if (p.filename() == "checkpoint.silt") {

@@ -119,7 +119,9 @@ TEST(RigidClusters, WallFrictionActsOnTheClusterAsOneBody) {
     const std::vector<Vec3> normal(ps.size(), Vec3::UnitY());
     projectRigidClusters(ps, 1, dx / 2, normal, bounds(ps, Real(2)));
     for (std::size_t i = 0; i < ps.size(); ++i)
-      if (ps.position[i][1] == 0) EXPECT_NEAR(ps.velocity[i][0], 0, 1e-3) << "bottom particle " << i << " slips";
+      if (ps.position[i][1] == 0) {
+        EXPECT_NEAR(ps.velocity[i][0], 0, 1e-3) << "bottom particle " << i << " slips";
+      }
     EXPECT_NEAR(momentum(ps)[1], 0, 1e-6);
     EXPECT_LT(momentum(ps)[0], 0.75 * 32 * 0.2) << "the block has lost momentum along the floor";
   }

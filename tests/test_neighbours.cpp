@@ -16,9 +16,10 @@ std::vector<Vec3> randomPoints(std::size_t n, unsigned seed) {
   return points;
 }
 
-void expectBruteForce(const std::vector<Vec3>& points, Real radius) {
+void expectBruteForce(const std::vector<Vec3>& points, Real radius, const Vec3& origin = Vec3::Zero(),
+                      const Vec3& extent = Vec3::Constant(Real(0.3))) {
   UniformGrid grid;
-  grid.build(points, Vec3::Zero(), Vec3::Constant(Real(0.3)), radius);
+  grid.build(points, origin, extent, radius);
   NeighbourLists lists;
   findNeighbours(grid, points, radius, lists);
   std::size_t pairs = 0;
@@ -47,6 +48,29 @@ TEST(NeighbourGrid, EqualsBruteForceAfterMortonReorder) {
   std::vector<Vec3> reordered(points.size());
   for (std::size_t k = 0; k < order.size(); ++k) reordered[k] = points[order[k]];
   expectBruteForce(reordered, Real(0.03));
+}
+
+// The grid keeps only the cells of the points' bounding box: a cloud in a
+// corner of a domain 20 times its size, with a point clamped in from
+// outside, finds the same neighbours, and in the same order as in a domain
+// that fits the cloud.
+TEST(NeighbourGrid, ACloudInALargeDomainKeepsOnlyItsCells) {
+  std::vector<Vec3> points = randomPoints(3000, 13);
+  for (auto& p : points) p += Vec3::Constant(Real(1.0));
+  points.push_back(Vec3(Real(6.5), Real(1.1), Real(1.1)));  // beyond the domain's +x face
+  expectBruteForce(points, Real(0.03), Vec3::Zero(), Vec3::Constant(Real(6)));
+  UniformGrid large, fitted;
+  large.build(points, Vec3::Zero(), Vec3::Constant(Real(6)), Real(0.03));
+  fitted.build(points, Vec3::Zero(), Vec3(Real(1.3), Real(1.3), Real(1.3)), Real(0.03));
+  EXPECT_LT(large.cellCount(), 2000000u);  // the whole domain would be 400^3 = 6.4e7 cells
+  NeighbourLists a, b;
+  findNeighbours(large, points, Real(0.03), a);
+  std::vector<Vec3> inside(points.begin(), points.end() - 1);
+  findNeighbours(fitted, inside, Real(0.03), b);
+  for (std::size_t i = 0; i < inside.size(); ++i)
+    ASSERT_TRUE(std::equal(a.index.begin() + a.begin(i), a.index.begin() + a.end(i), b.index.begin() + b.begin(i),
+                           b.index.begin() + b.end(i)))
+        << "particle " << i;
 }
 
 TEST(NeighbourGrid, PointsOutsideTheGridAreStillFound) {

@@ -196,8 +196,9 @@ TEST(Emission, ConservesWaterAndMomentumAndBirthsOutsideTheSand) {
   // Mass moves inside the momentum: the float mass column rounds, so the tolerance is float's.
   EXPECT_LT((momentum1 - momentum0).norm(), 1e-6 * momentum0.norm());
   for (std::size_t i = 0; i < ps.size(); ++i)
-    if (w.materials[ps.material[i]].isSand)
+    if (w.materials[ps.material[i]].isSand) {
       ASSERT_GE(ps.storedWater[i] / (p.waterDensity * w.materials[ps.material[i]].porosity * p.bulkVolume), 1 - 1e-9);
+    }
   for (const Spawn& s : w.emission.spawns) {
     double nearest = 1;
     for (std::size_t i = 0; i < ps.size(); ++i) nearest = std::min(nearest, double((ps.position[i] - s.position).norm()));

@@ -15,13 +15,36 @@ void UniformGrid::build(const std::vector<Vec3>& points, const Vec3& origin, con
   origin_ = origin;
   cellSize_ = cellSize;
   invCellSize_ = Real(1) / cellSize;
+  for (int a = 0; a < 3; ++a) {
+    const double cellsOnAxis = std::ceil(double(extent[a]) / double(cellSize));
+    if (!(cellsOnAxis < double(1 << 30)))
+      throw std::runtime_error("neighbour grid: the domain is " + std::to_string(cellsOnAxis) +
+                               " cells of size " + std::to_string(cellSize) +
+                               " m long on one axis; shrink the domain or coarsen particleSpacing");
+    fullDims_[a] = std::max(1, int(cellsOnAxis));
+    offset_[a] = 0;
+    dims_[a] = fullDims_[a];
+  }
+  // The block of cells that holds the points, in one pass.
+  const std::size_t count = points.size();
+  int lo0 = fullDims_[0] - 1, lo1 = fullDims_[1] - 1, lo2 = fullDims_[2] - 1, hi0 = 0, hi1 = 0, hi2 = 0;
+#pragma omp parallel for schedule(static) reduction(min : lo0, lo1, lo2) reduction(max : hi0, hi1, hi2)
+  for (std::size_t i = 0; i < count; ++i) {
+    const Vec3& x = points[i];
+    const int c0 = cellCoordinate(x[0], 0), c1 = cellCoordinate(x[1], 1), c2 = cellCoordinate(x[2], 2);
+    lo0 = std::min(lo0, c0), lo1 = std::min(lo1, c1), lo2 = std::min(lo2, c2);
+    hi0 = std::max(hi0, c0), hi1 = std::max(hi1, c1), hi2 = std::max(hi2, c2);
+  }
+  const int lo[3] = {count ? lo0 : 0, count ? lo1 : 0, count ? lo2 : 0};
+  const int hi[3] = {count ? hi0 : 0, count ? hi1 : 0, count ? hi2 : 0};
   std::size_t cells = 1;
   for (int a = 0; a < 3; ++a) {
-    dims_[a] = std::max(1, int(std::ceil(extent[a] / cellSize)));
+    offset_[a] = lo[a];
+    dims_[a] = hi[a] - lo[a] + 1;
     cells *= std::size_t(dims_[a]);
   }
   if (cells > (std::size_t(1) << 28))
-    throw std::runtime_error("neighbour grid: the domain holds " + std::to_string(cells) +
+    throw std::runtime_error("neighbour grid: the particles span " + std::to_string(cells) +
                              " cells of size " + std::to_string(cellSize) +
                              " m; shrink the domain or coarsen particleSpacing");
   const std::size_t n = points.size();

@@ -15,6 +15,10 @@ class UniformGrid {
  public:
   // Sorts the points into cells of a box [origin, origin + extent), half the
   // search radius wide. Points outside are clamped into the border cells.
+  // Only the cells of the points' bounding box are kept (whole cells of the
+  // box's grid, so every point falls in the same cell and every scan visits
+  // the same cells in the same order as in the whole box): a splash in a
+  // large domain costs the cells it spans, not the domain's.
   void build(const std::vector<Vec3>& points, const Vec3& origin, const Vec3& extent, Real searchRadius);
 
   // Calls f(j, x_j) for every point j in the cells around x (a superset of
@@ -48,13 +52,18 @@ class UniformGrid {
   Real cellSize() const { return cellSize_; }
   static constexpr int kReach = 2;  // cells scanned on each side
 
+  // The cell of a coordinate in the whole box's grid, less the kept block's
+  // offset, clamped into the block.
   int cellCoordinate(Real value, int axis) const {
     int c = int((value - origin_[axis]) * invCellSize_);
+    c = (c < 0 ? 0 : (c >= fullDims_[axis] ? fullDims_[axis] - 1 : c)) - offset_[axis];
     return c < 0 ? 0 : (c >= dims_[axis] ? dims_[axis] - 1 : c);
   }
 
  private:
-  Vec3 origin_ = Vec3::Zero();
+  Vec3 origin_ = Vec3::Zero();  // the whole box's
+  int fullDims_[3] = {1, 1, 1};  // the whole box's cells per axis
+  int offset_[3] = {0, 0, 0};    // the kept block's first cell in the whole box's grid
   Real cellSize_ = 1, invCellSize_ = 1;
   int dims_[3] = {1, 1, 1};
   std::vector<std::uint32_t> cellStart_;   // size cells + 1
