@@ -147,7 +147,11 @@ def test_the_stage_list_follows_the_scene():
     water = silt.Simulation(silt.load_scene(str(REPO / "scenes/dam_break.json"),
                                             overrides={"simulation.particleSpacing": 0.02}), threads=1)
     assert "darcy flow" not in water.stages and "granular stress" not in water.stages
-    settled = silt.Simulation(silt.load_scene(str(REPO / "scenes/hydrostatic.json"),
-                                              overrides={"simulation.settleTime": 0.05}), threads=1)
+    tank = str(REPO / "scenes/hydrostatic.json")
+    settled = silt.Simulation(silt.load_scene(tank, overrides={"simulation.settleTime": 0.05}), threads=1)
+    lattice = silt.Simulation(silt.load_scene(tank), threads=1)
     assert settled.time == 0 and settled.steps == 0
     assert np.all(settled.particles["velocity"] == 0)
+    # The settling moved the particles off the lattice start.
+    moved = np.abs(settled.particles["position"] - lattice.particles["position"]).max()
+    assert moved > 1e-6

@@ -1,6 +1,7 @@
 #include "silt/scene/scene_schema.h"
 
 #include <charconv>
+#include <initializer_list>
 #include <cmath>
 
 namespace silt {
@@ -128,11 +129,22 @@ const std::vector<KeySpec<BodySpec>>& bodyKeys() {
   return keys;
 }
 
-const std::vector<KeySpec<EmitterSpec>>& jetKeys() {
+namespace {
+// Every emitter's active window, then its type's keys.
+std::vector<KeySpec<EmitterSpec>> withEmissionWindow(std::initializer_list<KeySpec<EmitterSpec>> typeKeys) {
   using E = EmitterSpec;
-  static const std::vector<KeySpec<E>> keys = {
+  std::vector<KeySpec<E>> keys = {
       {"start", "s", &E::start, 0, kHugeValue, "≥ 0", {}, "when it starts emitting"},
       {"end", "s", &E::end, 0, kHugeValue, "≥ 0", {}, "when it stops (≥ start)", "`simulation.endTime`"},
+  };
+  keys.insert(keys.end(), typeKeys);
+  return keys;
+}
+}  // namespace
+
+const std::vector<KeySpec<EmitterSpec>>& jetKeys() {
+  using E = EmitterSpec;
+  static const std::vector<KeySpec<E>> keys = withEmissionWindow({
       {"center", "m", &E::center, 0, 0, "any", {}, "the centre of the nozzle's disc", nullptr, false, true},
       {"direction", "–", &E::direction, 0, 0, "not zero", {}, "the jet's direction (normalized)", nullptr, false,
        true},
@@ -141,21 +153,19 @@ const std::vector<KeySpec<EmitterSpec>>& jetKeys() {
        "the stream's speed. The jet emits a lattice disc layer each time the previous layer has moved Δx, so the "
        "stream is continuous: the flux is ρ · (disc lattice area) · speed",
        nullptr, false, true},
-  };
+  });
   return keys;
 }
 
 const std::vector<KeySpec<EmitterSpec>>& rainKeys() {
   using E = EmitterSpec;
-  static const std::vector<KeySpec<E>> keys = {
-      {"start", "s", &E::start, 0, kHugeValue, "≥ 0", {}, "when it starts emitting"},
-      {"end", "s", &E::end, 0, kHugeValue, "≥ 0", {}, "when it stops (≥ start)", "`simulation.endTime`"},
+  static const std::vector<KeySpec<E>> keys = withEmissionWindow({
       {"rate", "1/s", &E::rate, 0, 1e9, "[0, 1e9]", {},
        "drops per second, each starting at a uniform random place (from `simulation.seed`) in the emitter's `box`",
        nullptr, false, true},
       {"dropRadius", "m", &E::dropRadius, 1e-6, 10, "[1e-6, 10]", {}, "each drop is the lattice sphere of this radius (at least one particle)"},
       {"velocity", "m/s", &E::dropVelocity, 0, 0, "any", {}, "the drops' initial velocity"},
-  };
+  });
   return keys;
 }
 
