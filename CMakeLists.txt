@@ -70,6 +70,7 @@ add_library(silt_core STATIC
   src/silt/boundary/wall_guard.cpp
   src/silt/boundary/wall_repulsion.cpp
   src/silt/granular/friction.cpp
+  src/silt/granular/plastic_stress.cpp
   src/silt/granular/rigid_clusters.cpp
   src/silt/porous/darcy.cpp
   src/silt/porous/absorption.cpp

@@ -18,6 +18,7 @@ add_executable(silt_tests
   test_dam_break.cpp
   test_boundaries.cpp
   test_granular.cpp
+  test_plastic.cpp
   test_porous.cpp
   test_checkpoint.cpp
   test_visual.cpp

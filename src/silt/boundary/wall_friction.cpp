@@ -8,7 +8,7 @@ namespace silt {
 void applyWallFriction(ParticleStore& particles, const BoundaryParticles& boundary,
                        const NeighbourLists& boundaryNeighbours, const CubicSplineKernel& kernel,
                        const std::vector<MaterialParams>& materials, Real contactDistance, Real dt,
-                       WallContacts& deferred) {
+                       bool deferRigid, WallContacts& deferred) {
   const Real contact2 = contactDistance * contactDistance;
   const std::size_t n = particles.size();
   deferred.normal.resize(n);
@@ -46,7 +46,7 @@ void applyWallFriction(ParticleStore& particles, const BoundaryParticles& bounda
     const Vec3 tangential = v - normalSpeed * normal;
     v = tangential + (normalSpeed + stopped) * normal;
     const Real capacity = (frictionSum / weightSum) * (dt * normalAcceleration + stopped);
-    if (particles.rigid[i]) {  // its cluster takes the friction as one body
+    if (deferRigid && particles.rigid[i]) {  // its cluster takes the friction as one body
       deferred.normal[i] = normal;
       deferred.capacity[i] = capacity;
       continue;

@@ -25,14 +25,14 @@ struct WallContacts {
 // granular matter does not bounce (restitution ~ 0); without this a grain
 // alone on the floor bounces on the wall pressure forever.
 //
-// A rigid particle's tangential loss is not applied here but deferred to its
-// cluster (projectRigidClusters): a resting block's summed lateral push must
+// With deferRigid (LD09's rigid clusters), a rigid particle's tangential loss
+// is not applied here but deferred to its cluster (projectRigidClusters): a resting block's summed lateral push must
 // meet the summed friction of all its wall contacts, while each contact alone
 // can only take the little tangential velocity its own particle has.
 // Gathers per particle; fluid particles are untouched.
 void applyWallFriction(ParticleStore& particles, const BoundaryParticles& boundary,
                        const NeighbourLists& boundaryNeighbours, const CubicSplineKernel& kernel,
                        const std::vector<MaterialParams>& materials, Real contactDistance, Real dt,
-                       WallContacts& deferred);
+                       bool deferRigid, WallContacts& deferred);
 
 }  // namespace silt

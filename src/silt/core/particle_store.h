@@ -27,6 +27,7 @@ struct ParticleStore {
   std::vector<Real> cohesion;             // c(S), Pa (in the sqrt(3) sigma_s law)
   std::vector<Real> frictionCoefficient;  // mu_f'(S)
   std::vector<Real> viscosity;            // kinematic viscosity, m^2/s (mud: mu'(S)/rho_0 added)
+  std::vector<Mat3> granularStress;       // druckerPrager sand: the deviatoric stress it carries, Pa (tension positive)
 
   ParticleId nextId = 0;
 
@@ -38,7 +39,7 @@ struct ParticleStore {
   void forEachColumn(F&& f) {
     f(position); f(velocity); f(acceleration); f(mass);
     f(density); f(pressure); f(densityPressure); f(divergencePressure); f(material); f(id); f(rigid); f(cluster);
-    f(storedWater); f(saturation); f(cohesion); f(frictionCoefficient); f(viscosity);
+    f(storedWater); f(saturation); f(cohesion); f(frictionCoefficient); f(viscosity); f(granularStress);
   }
 
   // Appends one particle with a fresh stable id; derived columns start at zero.
@@ -60,6 +61,7 @@ struct ParticleStore {
     cohesion.push_back(0);
     frictionCoefficient.push_back(0);
     viscosity.push_back(0);
+    granularStress.push_back(Mat3::Zero());
     return nextId++;
   }
 

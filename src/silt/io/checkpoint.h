@@ -14,7 +14,7 @@
 
 namespace silt {
 
-inline constexpr std::uint32_t kCheckpointFormat = 3;  // 2: the divergencePressure column; 3: densityPressure
+inline constexpr std::uint32_t kCheckpointFormat = 4;  // 2: the divergencePressure column; 3: densityPressure; 4: granularStress
 
 class CheckpointError : public std::runtime_error {
  public:

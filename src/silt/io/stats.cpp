@@ -61,6 +61,11 @@ nlohmann::ordered_json frameStats(const World& world, int frame, double wallSeco
                           {"lastStep",
                            {{"iterations", world.viscosityReport.iterations},
                             {"residual", world.viscosityReport.residual}}}};
+  j["granularSolver"] = {{"iterations", world.granularIterations},
+                         {"lastStep",
+                          {{"iterations", world.plasticReport.iterations},
+                           {"residual", world.plasticReport.residual},
+                           {"yielding", world.plasticReport.yielding}}}};
   // Which limit chose each step (summed since the start), the last step's
   // limits in seconds (null where none applies) and its Darcy substeps.
   nlohmann::ordered_json boundBy = nlohmann::ordered_json::object(), limits = nlohmann::ordered_json::object();

@@ -32,6 +32,7 @@ struct MaterialSpec {
   // of contact area does not depend on the particle spacing.
   double absorptionSpeed = 0;
   double clusterRange = 0.9;  // h' as a fraction of the support radius h_s
+  std::string granularModel = "ld09";  // "ld09" or "druckerPrager" (granular/plastic_stress.h)
 };
 
 // Scale, then rotate (degrees about x, then y, then z), then translate.
@@ -101,6 +102,8 @@ struct SimulationSpec {
   std::string viscositySolver = "explicit";  // "explicit" or "implicit" (fluid/viscosity_solver.h)
   double viscosityTolerance = 1e-3;          // implicit: residual over the first at which the solve stops
   int maxViscosityIterations = 100;          // implicit: iteration cap per step
+  double granularTolerance = 0.01;  // druckerPrager: mean sqrt(J2(D)) of static sand, 1/s, at which the stress solve stops
+  int granularIterations = 50;      // druckerPrager: iteration cap per step
   double speedOfSound = 0;   // 0: derived from expectedMaxSpeed
   double expectedMaxSpeed = 0;  // 0: estimated from the scene (sqrt(2 g H), emitter speeds)
   double xsph = 0;

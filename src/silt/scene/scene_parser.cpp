@@ -307,6 +307,12 @@ Scene parseScene(const OrderedJson& document, const std::string& file) {
       readKeys(mr, materialKeys(), spec, sand);
       if (!sand) spec.clusterRange = 0;
       mr.rejectUnknownKeys();
+      // One granular stage runs over all the sand, so its materials share a model.
+      for (const MaterialSpec& other : scene.materials)
+        if (sand && other.type == "sand" && other.granularModel != spec.granularModel)
+          fail(file, mr.pathOf("granularModel"), "\"" + spec.granularModel + "\"",
+               "the granularModel of sand material \"" + other.name + "\", \"" + other.granularModel +
+                   "\": all sand materials of a scene use one model");
       scene.materials.push_back(spec);
     }
   }

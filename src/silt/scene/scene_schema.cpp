@@ -48,6 +48,11 @@ const std::vector<KeySpec<SimulationSpec>>& simulationKeys() {
        "`implicit`: the solve stops when the residual is under this fraction of the first"},
       {"maxViscosityIterations", "–", &S::maxViscosityIterations, 1, 10000, "[1, 10000]", {},
        "`implicit`: the iteration cap per step"},
+      {"granularTolerance", "1/s", &S::granularTolerance, 1e-6, 100, "[1e-6, 100]", {},
+       "sand with `\"granularModel\": \"druckerPrager\"`: the stress solve stops when the mean shear rate √J2(D) "
+       "left in the sand inside the yield surface is under this"},
+      {"granularIterations", "–", &S::granularIterations, 1, 10000, "[1, 10000]", {},
+       "sand with `\"granularModel\": \"druckerPrager\"`: the stress solve's iteration cap per step"},
       {"speedOfSound", "m/s", &S::speedOfSound, 0, 1e5, "[0, 1e5]", {}, "c. With 0, c = 10 · `expectedMaxSpeed`",
        "0 = auto"},
       {"expectedMaxSpeed", "m/s", &S::expectedMaxSpeed, 0, 1e4, "[0, 1e4]", {},
@@ -110,8 +115,14 @@ const std::vector<KeySpec<MaterialSpec>>& materialKeys() {
        "particleSpacing, so the water taken up per unit of contact area is the same at any spacing (docs/model.md, "
        "\"The same soaking at any spacing\")",
        "unset", true},
+      {"granularModel", "–", &M::granularModel, 0, 0, "", {"ld09", "druckerPrager"},
+       "sand only: how sand yields. `ld09`: the paper's rigid test on σ_r = ρΔx²D/Δt and rigid clusters (its "
+       "strength depends on the step). `druckerPrager`: a rigid-plastic stress with memory, solved each step "
+       "within the Drucker–Prager surface √J2 ≤ sin φ p + cos φ c, independent of the step (docs/model.md, \"Sand "
+       "that fails by stress\"). All sand materials of a scene use one model",
+       nullptr, true},
       {"clusterRange", "–", &M::clusterRange, 0.3, 1, "[0.3, 1]", {},
-       "sand only: h' as a fraction of h_s. Rigid sand particles closer than h' move as one rigid cluster", nullptr,
+       "sand only, `ld09`: h' as a fraction of h_s. Rigid sand particles closer than h' move as one rigid cluster", nullptr,
        true},
   };
   return keys;

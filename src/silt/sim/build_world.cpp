@@ -185,6 +185,8 @@ World buildWorld(const Scene& sceneIn, bool settle) {
     solver.maxIterations = scene.simulation.maxViscosityIterations;
     world.viscositySolver = makeViscositySolver(solver);
   }
+  world.plasticSettings.tolerance = Real(scene.simulation.granularTolerance);
+  world.plasticSettings.maxIterations = scene.simulation.granularIterations;
 
   for (const auto& m : scene.materials) {
     MaterialParams mp;
@@ -209,6 +211,7 @@ World buildWorld(const Scene& sceneIn, bool settle) {
     }
     mp.clusterRange = Real(m.clusterRange * 2 * dx);
     world.hasSand = world.hasSand || mp.isSand;
+    world.plasticSand = world.plasticSand || (mp.isSand && m.granularModel == "druckerPrager");
     world.materials.push_back(mp);
   }
 

@@ -247,16 +247,33 @@ class GranularStressStage final : public Stage {
   }
 };
 
-// Coulomb friction of sand on the walls (its rigid particles' share is kept
-// for their cluster).
+// Sand as a Drucker-Prager rigid-plastic continuum (granular/plastic_stress.h):
+// the stress solve on v*, in place of LD09's rigid test, friction and clusters.
+class PlasticStressStage final : public Stage {
+ public:
+  const char* name() const override { return "plastic stress"; }
+  double StageTimes::*timeSlot() const override { return &StageTimes::granular; }
+  void run(World& world, Real dt) override {
+    solvePlasticStress(world.particles, world.fluidNeighbours, world.kernel, world.materials, world.plasticSettings,
+                       dt, world.plastic, world.plasticReport);
+    world.granularIterations += std::uint64_t(world.plasticReport.iterations);
+  }
+};
+
+// Coulomb friction of sand on the walls (with LD09's clusters, its rigid
+// particles' share is kept for their cluster).
 class WallFrictionStage final : public Stage {
  public:
+  explicit WallFrictionStage(bool deferRigid) : deferRigid_(deferRigid) {}
   const char* name() const override { return "wall friction"; }
   double StageTimes::*timeSlot() const override { return &StageTimes::granular; }
   void run(World& world, Real dt) override {
     applyWallFriction(world.particles, world.boundary, world.boundaryNeighbours, world.kernel, world.materials,
-                      world.params.spacing, dt, world.wallContacts);
+                      world.params.spacing, dt, deferRigid_, world.wallContacts);
   }
+
+ private:
+  bool deferRigid_;
 };
 
 // Wet sand held by sticky walls (boundaries with stickiness > 0).
@@ -335,9 +352,15 @@ StageList buildStages(const World& world, bool settling) {
   if (!world.viscositySolver->explicitTerm()) add(ImplicitViscosityStage{});
   add(PressureStage{});
   add(VelocityStage{});
-  if (world.hasSand) {
+  if (world.hasSand && world.plasticSand) {
+    // The walls' friction first: the stress solve then spreads its impulse
+    // over the sand that the stress holds together.
+    add(WallFrictionStage{false});
+    if (world.hasStickyWalls) add(StickinessStage{});
+    add(PlasticStressStage{});
+  } else if (world.hasSand) {
     add(GranularStressStage{});
-    add(WallFrictionStage{});
+    add(WallFrictionStage{true});
     if (world.hasStickyWalls) add(StickinessStage{});
     add(RigidClusterStage{});
   }

@@ -17,6 +17,7 @@
 #include "silt/fluid/pressure_solver.h"
 #include "silt/fluid/viscosity_solver.h"
 #include "silt/granular/friction.h"
+#include "silt/granular/plastic_stress.h"
 #include "silt/granular/rigid_clusters.h"
 #include "silt/porous/absorption.h"
 #include "silt/porous/darcy.h"
@@ -95,6 +96,9 @@ struct World {
   WallGuards wallGuards;  // a particle passing through a wall stops the run
   std::vector<EmitterState> emitters;
   bool hasSand = false;  // the granular stages run only then
+  bool plasticSand = false;  // its model is "druckerPrager" (else "ld09")
+  PlasticStressSettings plasticSettings;  // simulation.granularTolerance, granularIterations
+  PlasticStressReport plasticReport;      // the last step's
   bool hasStickyWalls = false;  // a boundary with stickiness > 0
   MassLedger ledger;
 
@@ -104,6 +108,7 @@ struct World {
   double lastTimeStep = 0;
   std::uint64_t densityIterations = 0, divergenceIterations = 0;  // pressure-solver iterations, summed over steps
   std::uint64_t viscosityIterations = 0;  // implicit viscosity iterations, summed over steps
+  std::uint64_t granularIterations = 0;   // druckerPrager stress-solve iterations, summed over steps
   std::array<std::uint64_t, std::size_t(StepLimit::Count)> stepsBoundBy{};  // steps per binding limit, summed
   TimeStepLimits lastLimits;  // the last step's
   int lastPorousSubsteps = 0;   // the last step's Darcy substeps
@@ -116,6 +121,7 @@ struct World {
   std::vector<Vec3> velocityCorrection;
   std::vector<char> removeFlags;
   GranularScratch granular;
+  PlasticStressScratch plastic;
   ClusterScratch clusters;
   WallContacts wallContacts;  // rigid sand's wall friction, taken by its cluster
   PorousScratch porous;

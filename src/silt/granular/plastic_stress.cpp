@@ -1,0 +1,179 @@
+#include "silt/granular/plastic_stress.h"
+
+#include <Eigen/Eigenvalues>
+#include <Eigen/LU>
+#include <algorithm>
+#include <cmath>
+
+#include "silt/core/ordered_sum.h"
+
+namespace silt {
+namespace {
+Mat3 deviatoric(const Mat3& m) { return m - (m.trace() / Real(3)) * Mat3::Identity(); }
+
+// A neighbourhood whose moment matrix has an eigenvalue under this (a
+// particle with sand on one side only, at a corner or a thin edge) keeps the
+// plain gradient: the inverse would amplify the noise of a few neighbours.
+constexpr Real kMinMomentEigenvalue = Real(0.25);
+}  // namespace
+
+Real rootJ2(const Mat3& stress) {
+  const Mat3 s = deviatoric(stress);
+  return std::sqrt(Real(0.5) * s.squaredNorm());
+}
+
+Real druckerPragerYield(Real tanPhi, Real cohesion, Real pressure) {
+  const Real secant = std::sqrt(1 + tanPhi * tanPhi);
+  // sin(phi) = tan/sec, cos(phi) = 1/sec: the plane-strain match of Mohr-Coulomb
+  // for a flow without volume change (docs/model.md).
+  return (tanPhi * std::max(pressure, Real(0)) + cohesion) / secant;
+}
+
+bool projectOntoYieldSurface(Mat3& deviator, Real yield) {
+  const Real size = std::sqrt(Real(0.5) * deviator.squaredNorm());
+  if (size <= yield) return false;
+  deviator *= (size > 0 ? yield / size : Real(0));
+  return true;
+}
+
+void solvePlasticStress(ParticleStore& particles, const NeighbourLists& neighbours, const CubicSplineKernel& kernel,
+                        const std::vector<MaterialParams>& materials, const PlasticStressSettings& settings, Real dt,
+                        PlasticStressScratch& scratch, PlasticStressReport& report) {
+  const std::size_t n = particles.size();
+  scratch.gradientCorrection.resize(n);
+  scratch.jacobiScale.resize(n);
+  scratch.yieldStress.resize(n);
+  scratch.stressTerm.resize(n);
+  scratch.velocity.resize(n);
+  scratch.atYield.resize(n);
+  scratch.residual.resize(n);
+  const Vec3* x = particles.position.data();
+  const Vec3* v = particles.velocity.data();
+  const Real* m = particles.mass.data();
+  const Real* rho = particles.density.data();
+  const MaterialIndex* mat = particles.material.data();
+  Mat3* stress = particles.granularStress.data();
+  auto isSand = [&](std::size_t i) { return materials[mat[i]].isSand; };
+  const Real invSqrt3 = Real(1) / std::sqrt(Real(3));
+
+  // Setup: correction, Jacobi diagonal, yield stress, and the stress carried
+  // over, rotated with the sand and brought back within the yield surface.
+  // Dynamic: the sand is a contiguous part of the Morton order. Each iteration
+  // writes only its own particle.
+#pragma omp parallel for schedule(dynamic, 256)
+  for (std::size_t i = 0; i < n; ++i) {
+    scratch.velocity[i] = v[i];
+    scratch.atYield[i] = 0;
+    if (!isSand(i)) {
+      scratch.jacobiScale[i] = 0;
+      scratch.stressTerm[i].setZero();
+      stress[i].setZero();
+      continue;
+    }
+    Mat3 moment = Mat3::Zero(), stiffness = Mat3::Zero(), rawGradient = Mat3::Zero();
+    Real pressureSum = 0, weightSum = 0;
+    for (std::uint32_t k = neighbours.begin(i); k < neighbours.end(i); ++k) {
+      const std::uint32_t j = neighbours.index[k];
+      if (!isSand(j)) continue;
+      const Vec3 xij = x[i] - x[j];
+      const Real r = xij.norm();
+      const Real volume = m[j] / rho[j];
+      const Real weight = volume * kernel.value(r);
+      pressureSum += weight * particles.pressure[j];
+      weightSum += weight;
+      if (j == i) continue;
+      const Vec3 gradW = kernel.gradient(xij, r);
+      moment -= volume * xij * gradW.transpose();  // sum V_j (x_j - x_i) grad W^T, ~ I inside the sand
+      stiffness += volume * gradW * gradW.transpose();
+      rawGradient += volume * (v[j] - v[i]) * gradW.transpose();
+    }
+    Mat3 correction = Mat3::Identity();
+    const Eigen::SelfAdjointEigenSolver<Mat3> eigen(Real(0.5) * (moment + moment.transpose()),
+                                                     Eigen::EigenvaluesOnly);
+    if (eigen.eigenvalues().minCoeff() >= kMinMomentEigenvalue) correction = moment.inverse();
+    scratch.gradientCorrection[i] = correction;
+    // d(dev D_i)/d(s_i) through the neighbours' velocities in (2): -(dt/rho_i) kappa_i,
+    // with the corrected gradients L_i grad W_ij: sum_j V_j (L g)(L g)^T = L K L^T.
+    const Real kappa = (m[i] / rho[i]) * (correction * stiffness * correction.transpose()).trace() / Real(3);
+    scratch.jacobiScale[i] = kappa > 0 ? settings.relaxation * rho[i] / (dt * kappa) : Real(0);
+    // The saturation laws give mu = sqrt(3) tan(phi) and c in the sqrt(3) sigma_s
+    // form (MaterialParams); (1) takes tan(phi) and the Mohr-Coulomb c.
+    const Real meanStress = weightSum > 0 ? pressureSum / weightSum : particles.pressure[i];
+    scratch.yieldStress[i] = druckerPragerYield(particles.frictionCoefficient[i] * invSqrt3,
+                                                particles.cohesion[i] * invSqrt3, meanStress);
+    const Mat3 velocityGradient = rawGradient * correction;
+    const Mat3 spin = Real(0.5) * (velocityGradient - velocityGradient.transpose());
+    Mat3 s = deviatoric(stress[i] + dt * (spin * stress[i] - stress[i] * spin));  // Jaumann rotation
+    projectOntoYieldSurface(s, scratch.yieldStress[i]);
+    stress[i] = s;
+    scratch.stressTerm[i] = s * correction;
+  }
+
+  // (2): the velocities the current stresses give, a_i = (1/rho_i) sum_j V_j
+  // (s_i L_i + s_j L_j) grad W_ij: the force whose work is the stress power
+  // sum_i V_i s_i : D_i of the corrected D (antisymmetric per pair, so it
+  // conserves momentum; with L = I it is the usual symmetric form).
+  auto updateVelocities = [&]() {
+#pragma omp parallel for schedule(dynamic, 256)
+    for (std::size_t i = 0; i < n; ++i) {
+      if (!isSand(i)) continue;
+      Vec3 change = Vec3::Zero();
+      const Mat3& termI = scratch.stressTerm[i];
+      for (std::uint32_t k = neighbours.begin(i); k < neighbours.end(i); ++k) {
+        const std::uint32_t j = neighbours.index[k];
+        if (j == i || !isSand(j)) continue;
+        const Vec3 xij = x[i] - x[j];
+        change += (m[j] / rho[j]) * (termI + scratch.stressTerm[j]) * kernel.gradient(xij, xij.norm());
+      }
+      scratch.velocity[i] = v[i] + (dt / rho[i]) * change;
+    }
+  };
+
+  std::vector<double> partial;
+  report = {};
+  for (int iteration = 0; iteration < settings.maxIterations; ++iteration) {
+    updateVelocities();
+    // (3). The residual is the shear rate that the stress at the start of
+    // this iteration leaves in the sand that stays inside the surface (sand
+    // on the surface may flow).
+#pragma omp parallel for schedule(dynamic, 256)
+    for (std::size_t i = 0; i < n; ++i) {
+      scratch.residual[i] = 0;
+      if (!isSand(i) || scratch.jacobiScale[i] == 0) continue;
+      Mat3 rawGradient = Mat3::Zero();
+      const Vec3& ui = scratch.velocity[i];
+      for (std::uint32_t k = neighbours.begin(i); k < neighbours.end(i); ++k) {
+        const std::uint32_t j = neighbours.index[k];
+        if (j == i || !isSand(j)) continue;
+        const Vec3 xij = x[i] - x[j];
+        rawGradient += (m[j] / rho[j]) * (scratch.velocity[j] - ui) * kernel.gradient(xij, xij.norm()).transpose();
+      }
+      const Mat3 velocityGradient = rawGradient * scratch.gradientCorrection[i];
+      const Mat3 shearRate = deviatoric(Real(0.5) * (velocityGradient + velocityGradient.transpose()));
+      Mat3 s = stress[i] + scratch.jacobiScale[i] * shearRate;
+      scratch.atYield[i] = projectOntoYieldSurface(s, scratch.yieldStress[i]);
+      if (!scratch.atYield[i]) scratch.residual[i] = std::sqrt(Real(0.5) * shearRate.squaredNorm());
+      stress[i] = s;
+      scratch.stressTerm[i] = s * scratch.gradientCorrection[i];
+    }
+    report.iterations = iteration + 1;
+    const double staticCount = orderedSum(n, partial, [&](std::size_t i) {
+      return isSand(i) && scratch.jacobiScale[i] != 0 && !scratch.atYield[i] ? 1.0 : 0.0;
+    });
+    const double residualSum = orderedSum(n, partial, [&](std::size_t i) { return scratch.residual[i]; });
+    report.residual = Real(staticCount > 0 ? residualSum / staticCount : 0.0);
+    if (report.residual <= settings.tolerance) break;
+  }
+  updateVelocities();
+  std::size_t yielding = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    particles.rigid[i] = 0;
+    if (!isSand(i)) continue;
+    particles.velocity[i] = scratch.velocity[i];
+    particles.rigid[i] = scratch.atYield[i] ? 0 : 1;
+    yielding += scratch.atYield[i];
+  }
+  report.yielding = yielding;
+}
+
+}  // namespace silt

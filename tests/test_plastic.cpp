@@ -1,0 +1,142 @@
+// Sand with "granularModel": "druckerPrager" (granular/plastic_stress.h).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+
+#include "silt/granular/plastic_stress.h"
+#include "silt/sim/step.h"
+#include "test_support.h"
+
+using namespace silt;
+
+namespace {
+Mat3 diagonal(double a, double b, double c) { return Vec3(Real(a), Real(b), Real(c)).asDiagonal(); }
+}  // namespace
+
+// At Mohr-Coulomb failure in plane strain without volume change, the in-plane
+// principal stresses sigma_1, sigma_3 satisfy (sigma_1 - sigma_3)/2 =
+// c cos(phi) + p sin(phi) with p = -(sigma_1 + sigma_3)/2 (tension positive),
+// and the out-of-plane stress is their mean. Such a state lies exactly on the
+// Drucker-Prager surface (1); a state with half the deviator lies inside.
+TEST(PlasticStress, YieldSurfaceIsMohrCoulombInPlaneStrain) {
+  for (double phiDegrees : {0.0, 25.0, 38.0}) {
+    for (double c : {0.0, 150.0}) {
+      const double phi = phiDegrees * kPi / 180, p = 800;
+      const double radius = c * std::cos(phi) + p * std::sin(phi);
+      const Mat3 stress = diagonal(-p + radius, -p, -p - radius);  // sigma_1, sigma_2 = mean, sigma_3
+      const Real yield = druckerPragerYield(Real(std::tan(phi)), Real(c), Real(p));
+      EXPECT_NEAR(rootJ2(stress), yield, 1e-4 * (radius + 1)) << phiDegrees << " deg, c = " << c;
+    }
+  }
+  // No strength in tension beyond the cohesion: p < 0 counts as 0.
+  EXPECT_FLOAT_EQ(druckerPragerYield(Real(0.7), Real(100), Real(-500)), druckerPragerYield(Real(0.7), Real(100), Real(0)));
+}
+
+// The return scales the deviator onto the surface and leaves one inside alone.
+TEST(PlasticStress, ProjectionScalesTheDeviatorOntoTheSurface) {
+  Mat3 s = diagonal(300, -100, -200);
+  const Real before = rootJ2(s);
+  Mat3 inside = s;
+  EXPECT_FALSE(projectOntoYieldSurface(inside, before * Real(1.01)));
+  EXPECT_EQ(inside, s);
+  EXPECT_TRUE(projectOntoYieldSurface(s, Real(50)));
+  EXPECT_NEAR(rootJ2(s), 50, 1e-3);
+  EXPECT_NEAR(s(0, 0) / s(1, 1), -3, 1e-5) << "the direction is kept";
+}
+
+// The stress force is antisymmetric per pair: one solve on a collapsing
+// column leaves the sand's momentum unchanged to rounding, and the stress it
+// keeps is deviatoric and within the surface.
+TEST(PlasticStress, SolveConservesMomentumAndStaysOnOrInsideTheSurface) {
+  World w = test::loadWorld("scenes/sand_column.json", {"materials.sand.granularModel=\"druckerPrager\""});
+  advanceTo(w, 0.05);
+  ParticleStore& ps = w.particles;
+  Vec3d before = Vec3d::Zero();
+  double scale = 0;
+  for (std::size_t i = 0; i < ps.size(); ++i) {
+    before += double(ps.mass[i]) * ps.velocity[i].cast<double>();
+    scale += double(ps.mass[i]) * ps.velocity[i].cast<double>().norm();
+  }
+  PlasticStressReport report;
+  solvePlasticStress(ps, w.fluidNeighbours, w.kernel, w.materials, w.plasticSettings, Real(1e-4), w.plastic, report);
+  Vec3d after = Vec3d::Zero();
+  for (std::size_t i = 0; i < ps.size(); ++i) after += double(ps.mass[i]) * ps.velocity[i].cast<double>();
+  EXPECT_LT((after - before).norm(), 1e-5 * scale);
+  EXPECT_GT(report.iterations, 0);
+  for (std::size_t i = 0; i < ps.size(); ++i) {
+    EXPECT_NEAR(ps.granularStress[i].trace(), 0, 1e-3);
+    EXPECT_LE(rootJ2(ps.granularStress[i]), w.plastic.yieldStress[i] * Real(1 + 1e-5) + Real(1e-6));
+  }
+}
+
+namespace {
+// A moist column L0 = 5 cm long against the channel's end wall, in a 2 cm
+// slice whose side faces slip (plane strain), at S = 0.2: with c_dry = 0 and
+// S' = 0.4, LD09 eq. 6 gives it c = c_wet / 2. Returns the top of its back
+// half over its first height, at endTime or as soon as it is under stopBelow.
+double columnTop(double frictionAngle, double cohesion, double height, double dx, double endTime,
+                 double stopBelow) {
+  const std::string sand = R"({"type":"sand","density":1600,"frictionAngle":)" + std::to_string(frictionAngle) +
+                           R"(,"cohesionWet":)" + std::to_string(2 * cohesion) +
+                           R"(,"granularModel":"druckerPrager"})";
+  World w = test::loadWorld(
+      "scenes/sand_column.json",
+      {"simulation.particleSpacing=" + std::to_string(dx), "materials.sand=" + sand,
+       "bodies.0.box.max=[0.05," + std::to_string(height) + ",0.02]", "bodies.0.saturation=0.2",
+       "boundaries.0.box.max=[0.4," + std::to_string(height + 0.02) + ",0.02]",
+       "domain.max=[0.42," + std::to_string(height + 0.04) + ",0.04]"});
+  auto top = [&] {
+    double y = 0;
+    for (std::size_t i = 0; i < w.particles.size(); ++i)
+      if (w.particles.position[i][0] < 0.025) y = std::max(y, double(w.particles.position[i][1]));
+    return y;
+  };
+  const double first = top();
+  double t = 0;
+  while (t < endTime - 1e-9) {
+    t += 0.05;
+    advanceTo(w, t);
+    if (top() < stopBelow * first) break;
+  }
+  EXPECT_EQ(w.ledger.removedCount[0], 0u);
+  return top() / first;
+}
+
+// Terzaghi's critical height of a vertical cut, H_c = 4 c tan(45 + phi/2) / (rho g).
+double criticalHeight(double frictionAngle, double cohesion) {
+  return 4 * cohesion * std::tan((45 + frictionAngle / 2) * kPi / 180) / (1600 * 9.81);
+}
+double cohesionFor(double frictionAngle, double height) { return height / criticalHeight(frictionAngle, 1); }
+}  // namespace
+
+// Issue gate: for two friction angles and two cohesions, a column at 0.5 H_c
+// keeps its top within 2 % over 1 s, and one at 2 H_c loses more than 20 % of
+// its height within 1 s. The lower bound of limit analysis for a vertical cut
+// is 0.5 H_c (Rankine) and the upper 0.96 H_c (3.83 c tan(45 + phi/2) / gamma),
+// so the first must stand and the second must fall for any sound model.
+TEST(Validation, CohesiveColumnStandsBelowItsCriticalHeightAndFailsAbove) {
+  const double dx = 0.005;
+  for (double phi : {25.0, 38.0}) {
+    for (double Hc : {0.08, 0.12}) {
+      const double c = cohesionFor(phi, Hc);
+      ASSERT_NEAR(criticalHeight(phi, c), Hc, 1e-9);
+      const double low = columnTop(phi, c, 0.5 * Hc, dx, 1.0, 0.0);
+      const double high = columnTop(phi, c, 2 * Hc, dx, 1.0, 0.8);
+      const std::string label = "phi " + std::to_string(int(phi)) + " H_c " + std::to_string(Hc) + " (c = " +
+                                std::to_string(c) + " Pa)";
+      RecordProperty("top_half_" + std::to_string(int(phi)) + "_" + std::to_string(int(100 * Hc)), std::to_string(low));
+      RecordProperty("top_two_" + std::to_string(int(phi)) + "_" + std::to_string(int(100 * Hc)), std::to_string(high));
+      EXPECT_GT(low, 0.98) << label << ": 0.5 H_c must stand";
+      EXPECT_LT(high, 0.8) << label << ": 2 H_c must lose more than 20 % within 1 s";
+    }
+  }
+}
+
+// The same at dx / 2 (one friction angle and cohesion): the strength is the
+// stress's, not the resolution's.
+TEST(Validation, CriticalHeightHoldsAtHalfTheSpacing) {
+  const double phi = 25, Hc = 0.08, c = cohesionFor(phi, Hc);
+  EXPECT_GT(columnTop(phi, c, 0.5 * Hc, 0.0025, 1.0, 0.0), 0.98);
+  EXPECT_LT(columnTop(phi, c, 2 * Hc, 0.0025, 1.0, 0.8), 0.8);
+}
