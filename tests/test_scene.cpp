@@ -34,7 +34,12 @@ TEST(SceneErrors, CorpusIsRejectedWithClearMessages) {
     EXPECT_FALSE(fs::exists(out)) << file << ": nothing may be written";
     ++checked;
   }
-  EXPECT_EQ(checked, 18);
+  // Every scene of the corpus has its line, and every line was checked.
+  int scenes = 0;
+  for (const auto& entry : fs::directory_iterator(test::sourcePath("tests/bad_scenes")))
+    scenes += entry.path().extension() == ".json";
+  EXPECT_EQ(checked, scenes);
+  EXPECT_GE(checked, 19);
 }
 
 TEST(SceneErrors, MissingSceneFileAndBadSetExitWithTwo) {
