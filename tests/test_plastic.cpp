@@ -71,8 +71,8 @@ TEST(PlasticStress, SolveConservesMomentumAndStaysOnOrInsideTheSurface) {
 }
 
 namespace {
-// A moist column L0 = 5 cm long against the channel's end wall, in a 2 cm
-// slice whose side faces slip (plane strain), at S = 0.2: with c_dry = 0 and
+// A moist column L0 = 5 cm long against the channel's end wall, in a slice
+// four particles thick whose side faces slip (plane strain), at S = 0.2: with c_dry = 0 and
 // S' = 0.4, LD09 eq. 6 gives it c = c_wet / 2. Returns the top of its back
 // half over its first height, at endTime or as soon as it is under stopBelow.
 double columnTop(double frictionAngle, double cohesion, double height, double dx, double endTime,
@@ -80,11 +80,12 @@ double columnTop(double frictionAngle, double cohesion, double height, double dx
   const std::string sand = R"({"type":"sand","density":1600,"frictionAngle":)" + std::to_string(frictionAngle) +
                            R"(,"cohesionWet":)" + std::to_string(2 * cohesion) +
                            R"(,"granularModel":"druckerPrager"})";
+  const std::string slice = std::to_string(4 * dx);
   World w = test::loadWorld(
       "scenes/sand_column.json",
       {"simulation.particleSpacing=" + std::to_string(dx), "materials.sand=" + sand,
-       "bodies.0.box.max=[0.05," + std::to_string(height) + ",0.02]", "bodies.0.saturation=0.2",
-       "boundaries.0.box.max=[0.4," + std::to_string(height + 0.02) + ",0.02]",
+       "bodies.0.box.max=[0.05," + std::to_string(height) + "," + slice + "]", "bodies.0.saturation=0.2",
+       "boundaries.0.box.max=[0.4," + std::to_string(height + 0.02) + "," + slice + "]",
        "domain.max=[0.42," + std::to_string(height + 0.04) + ",0.04]"});
   auto top = [&] {
     double y = 0;

@@ -4,6 +4,7 @@
 #include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "silt/core/ordered_sum.h"
 
@@ -44,6 +45,8 @@ void solvePlasticStress(ParticleStore& particles, const NeighbourLists& neighbou
   scratch.jacobiScale.resize(n);
   scratch.yieldStress.resize(n);
   scratch.stressTerm.resize(n);
+  scratch.previousStress.resize(n);
+  scratch.extrapolated.resize(n);
   scratch.velocity.resize(n);
   scratch.atYield.resize(n);
   scratch.residual.resize(n);
@@ -67,6 +70,8 @@ void solvePlasticStress(ParticleStore& particles, const NeighbourLists& neighbou
     if (!isSand(i)) {
       scratch.jacobiScale[i] = 0;
       scratch.stressTerm[i].setZero();
+      scratch.extrapolated[i].setZero();
+      scratch.previousStress[i].setZero();
       stress[i].setZero();
       continue;
     }
@@ -106,6 +111,7 @@ void solvePlasticStress(ParticleStore& particles, const NeighbourLists& neighbou
     Mat3 s = deviatoric(stress[i] + dt * (spin * stress[i] - stress[i] * spin));  // Jaumann rotation
     projectOntoYieldSurface(s, scratch.yieldStress[i]);
     stress[i] = s;
+    scratch.extrapolated[i] = s;
     scratch.stressTerm[i] = s * correction;
   }
 
@@ -131,11 +137,16 @@ void solvePlasticStress(ParticleStore& particles, const NeighbourLists& neighbou
 
   std::vector<double> partial;
   report = {};
+  // Nesterov's acceleration of the projected iteration (Mazhar et al. 2015,
+  // APGD): the strain rate is evaluated at y_k = s_k + theta_k (s_k - s_k-1),
+  // theta_k = k / (k + 3), restarted at 0 whenever the residual grows.
+  // extrapolated holds y_k and stressTerm y_k L at the top of each iteration (y_0 = s_0).
+  int momentumAge = 0;
+  Real lastResidual = std::numeric_limits<Real>::infinity();
   for (int iteration = 0; iteration < settings.maxIterations; ++iteration) {
     updateVelocities();
-    // (3). The residual is the shear rate that the stress at the start of
-    // this iteration leaves in the sand that stays inside the surface (sand
-    // on the surface may flow).
+    // (3) at y_k. The residual is the shear rate that y_k leaves in the sand
+    // that stays inside the surface (sand on the surface may flow).
 #pragma omp parallel for schedule(dynamic, 256)
     for (std::size_t i = 0; i < n; ++i) {
       scratch.residual[i] = 0;
@@ -150,11 +161,11 @@ void solvePlasticStress(ParticleStore& particles, const NeighbourLists& neighbou
       }
       const Mat3 velocityGradient = rawGradient * scratch.gradientCorrection[i];
       const Mat3 shearRate = deviatoric(Real(0.5) * (velocityGradient + velocityGradient.transpose()));
-      Mat3 s = stress[i] + scratch.jacobiScale[i] * shearRate;
+      Mat3 s = scratch.extrapolated[i] + scratch.jacobiScale[i] * shearRate;
       scratch.atYield[i] = projectOntoYieldSurface(s, scratch.yieldStress[i]);
       if (!scratch.atYield[i]) scratch.residual[i] = std::sqrt(Real(0.5) * shearRate.squaredNorm());
+      scratch.previousStress[i] = stress[i];
       stress[i] = s;
-      scratch.stressTerm[i] = s * scratch.gradientCorrection[i];
     }
     report.iterations = iteration + 1;
     const double staticCount = orderedSum(n, partial, [&](std::size_t i) {
@@ -163,7 +174,18 @@ void solvePlasticStress(ParticleStore& particles, const NeighbourLists& neighbou
     const double residualSum = orderedSum(n, partial, [&](std::size_t i) { return scratch.residual[i]; });
     report.residual = Real(staticCount > 0 ? residualSum / staticCount : 0.0);
     if (report.residual <= settings.tolerance) break;
+    momentumAge = report.residual > lastResidual ? 0 : momentumAge + 1;
+    lastResidual = report.residual;
+    const Real theta = Real(momentumAge) / Real(momentumAge + 3);
+#pragma omp parallel for schedule(static)
+    for (std::size_t i = 0; i < n; ++i) {
+      scratch.extrapolated[i] = stress[i] + theta * (stress[i] - scratch.previousStress[i]);
+      scratch.stressTerm[i] = scratch.extrapolated[i] * scratch.gradientCorrection[i];
+    }
   }
+  // The velocities of the last s_k itself (not of y_k).
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) scratch.stressTerm[i] = stress[i] * scratch.gradientCorrection[i];
   updateVelocities();
   std::size_t yielding = 0;
   for (std::size_t i = 0; i < n; ++i) {

@@ -54,7 +54,9 @@ struct PlasticStressScratch {
   std::vector<Mat3> gradientCorrection;  // L_i = (sum_j V_j (x_j - x_i) grad W_ij^T)^-1, or I
   std::vector<Real> jacobiScale;          // omega rho_i / (dt kappa_i), 0 where i has no sand neighbour
   std::vector<Real> yieldStress;          // right side of (1), Pa
-  std::vector<Mat3> stressTerm;           // s_i L_i
+  std::vector<Mat3> extrapolated;        // y_i, Nesterov's point (.cpp)
+  std::vector<Mat3> stressTerm;           // y_i L_i, the stress the velocities (2) are evaluated at
+  std::vector<Mat3> previousStress;      // s_i of the iteration before
   std::vector<Vec3> velocity;             // (2)
   std::vector<std::uint8_t> atYield;
   std::vector<Real> residual;  // sqrt(J2(D)) of static sand, 0 elsewhere
