@@ -6,6 +6,8 @@
 
 #include <cmath>
 
+#include "silt/core/material.h"
+#include "silt/fluid/non_pressure_forces.h"
 #include "silt/io/checkpoint.h"
 #include "silt/scene/scene_parser.h"
 #include "silt/sim/step.h"
@@ -126,4 +128,49 @@ TEST(Viscosity, ImplicitIdenticalWithOneAndTwoThreads) {
     return encodeCheckpoint(w, 1);
   };
   EXPECT_TRUE(run(1) == run(2));
+}
+
+// Viscosity per phase (core/material.h, pairViscosity): the mean within a
+// phase, the smaller across phases.
+TEST(Viscosity, PairViscosityIsTheMeanWithinAPhaseAndTheSmallerAcross) {
+  EXPECT_FLOAT_EQ(pairViscosity(Real(1e-6), false, Real(3e-6), false), Real(2e-6));
+  EXPECT_FLOAT_EQ(pairViscosity(Real(1e-3), true, Real(3e-3), true), Real(2e-3));
+  EXPECT_FLOAT_EQ(pairViscosity(Real(1e-6), false, Real(3e-3), true), Real(1e-6));
+  EXPECT_FLOAT_EQ(pairViscosity(Real(3e-3), true, Real(1e-6), false), Real(1e-6));
+}
+
+// Free water sliding at 0.1 m/s over a bed of mud (S = 1, 5 Pa s, so
+// nu = 3.1e-3 m^2/s, 3100 times water's) feels the viscosity of water: the
+// viscous drag on its bottom layer is the same as over a bed of still water
+// (within 10 %; both beds have particles of the same volume). With the pair
+// mean it would be 1500 times larger.
+TEST(Viscosity, FreeWaterNextToMudKeepsItsOwnViscosity) {
+  auto bottomLayerDrag = [](const std::string& bed, bool mud) {
+    std::vector<std::string> overrides = {"bodies.1.box.min=[0.03,0.03,0]", "materials.sand=" + bed};
+    if (mud) overrides.push_back("bodies.0.saturation=1");
+    World w = test::loadWorld("tests/data/soak.json", overrides);
+    ParticleStore& ps = w.particles;
+    for (std::size_t i = 0; i < ps.size(); ++i)
+      ps.velocity[i] = ps.material[i] == MaterialIndex(w.params.waterMaterial) ? Vec3(Real(0.1), 0, 0) : Vec3::Zero();
+    for (auto& stage : w.stages)  // the neighbours, and the density the viscosity divides by
+      if (std::string(stage->name()) == "neighbours" || std::string(stage->name()) == "density") stage->run(w, Real(1e-4));
+    computeNonPressureAccelerations(ps, w.fluidNeighbours, w.boundary, w.boundaryNeighbours, w.kernel, w.materials,
+                                    {Vec3::Zero(), w.params.smoothingLength, w.params.speedOfSound, 0, true});
+    double drag = 0;
+    int count = 0;
+    for (std::size_t i = 0; i < ps.size(); ++i)
+      if (ps.material[i] == MaterialIndex(w.params.waterMaterial) && ps.position[i][1] < 0.035 &&
+          ps.position[i][0] > 0.04 && ps.position[i][0] < 0.06) {
+        drag -= ps.acceleration[i][0];
+        ++count;
+      }
+    EXPECT_GT(count, 0);
+    return drag / count;
+  };
+  const double overMud = bottomLayerDrag(R"({"type":"sand","density":1600,"mudViscosity":5})", true);
+  const double overWater = bottomLayerDrag(R"({"type":"fluid","density":1000})", false);
+  RecordProperty("dragOverMud", std::to_string(overMud));
+  RecordProperty("dragOverWater", std::to_string(overWater));
+  EXPECT_GT(overWater, 0);
+  EXPECT_NEAR(overMud / overWater, 1.0, 0.1);
 }

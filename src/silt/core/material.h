@@ -1,4 +1,6 @@
 #pragma once
+#include <algorithm>
+
 #include "silt/core/types.h"
 #include "silt/porous/saturation_laws.h"
 
@@ -29,6 +31,15 @@ struct MaterialParams {
 // scaled rest density it would be a bubble that the pressure shoots out.
 inline Real particleRestDensity(const MaterialParams& m, Real mass) {
   return m.isSand ? m.restDensity * (mass / m.particleMass) : m.restDensity;
+}
+
+// The kinematic viscosity of a pair (docs/model.md, "Viscosity"): the mean
+// of the two within one phase; across phases (free water and sand) the
+// smaller, so that mud's viscosity acts among the sand and free water next to
+// mud keeps its own (with the pair mean it got about half the mud's, 1600
+// times its own at 5 Pa s). Symmetric, so the pair forces stay antisymmetric.
+inline Real pairViscosity(Real nuI, bool sandI, Real nuJ, bool sandJ) {
+  return sandI == sandJ ? Real(0.5) * (nuI + nuJ) : std::min(nuI, nuJ);
 }
 
 // rho / rho_0 - 1 for one particle: the density error the stats report and

@@ -25,8 +25,8 @@ void ImplicitViscositySolver::multiply(const ParticleStore& ps, const NeighbourL
 }
 
 void ImplicitViscositySolver::apply(ParticleStore& ps, const NeighbourLists& neighbours,
-                                    const CubicSplineKernel& kernel, Real smoothingLength, Real dt,
-                                    ViscositySolveReport& report) {
+                                    const CubicSplineKernel& kernel, const std::vector<MaterialParams>& materials,
+                                    Real smoothingLength, Real dt, ViscositySolveReport& report) {
   const std::size_t n = ps.size();
   report = {};
   pairTerm_.resize(neighbours.index.size());
@@ -40,6 +40,7 @@ void ImplicitViscositySolver::apply(ParticleStore& ps, const NeighbourLists& nei
   const Real* m = ps.mass.data();
   const Real* rho = ps.density.data();
   const Real* nu = ps.viscosity.data();
+  const MaterialIndex* mat = ps.material.data();
   const Real epsilon = Real(0.01) * smoothingLength * smoothingLength;
 
   // The pair terms, the diagonal blocks, the start x_0 = v* and r_0 = b - A x_0.
@@ -57,7 +58,9 @@ void ImplicitViscositySolver::apply(ParticleStore& ps, const NeighbourLists& nei
       const Real r2 = xij.squaredNorm();
       const Real pairDensity = Real(0.5) * (rho[i] + rho[j]);
       const Real coefficient =
-          dt * kViscosityFactor * Real(0.5) * (nu[i] + nu[j]) * m[i] * m[j] / (pairDensity * (r2 + epsilon));
+          dt * kViscosityFactor *
+          pairViscosity(nu[i], materials[mat[i]].isSand, nu[j], materials[mat[j]].isSand) * m[i] * m[j] /
+          (pairDensity * (r2 + epsilon));
       pairTerm_[k] = coefficient * kernel.gradient(xij, std::sqrt(r2));
       diagonal -= pairTerm_[k] * xij.transpose();
     }

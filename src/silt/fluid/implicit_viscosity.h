@@ -21,7 +21,8 @@ class ImplicitViscositySolver final : public ViscositySolver {
   bool explicitTerm() const override { return false; }
   Real timeStepLimit(Real, Real) const override;
   void apply(ParticleStore& particles, const NeighbourLists& neighbours, const CubicSplineKernel& kernel,
-             Real smoothingLength, Real dt, ViscositySolveReport& report) override;
+             const std::vector<MaterialParams>& materials, Real smoothingLength, Real dt,
+             ViscositySolveReport& report) override;
 
  private:
   // (A u)_i for the pair terms held in pairTerm_.

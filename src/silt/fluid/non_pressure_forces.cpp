@@ -16,6 +16,7 @@ void computeNonPressureAccelerations(ParticleStore& particles, const NeighbourLi
   const Real* m = particles.mass.data();
   const Real* rho = particles.density.data();
   const Real* nuOf = particles.viscosity.data();
+  const MaterialIndex* mat = particles.material.data();
   const Real h = params.smoothingLength;
   const Real epsilon = Real(0.01) * h * h;  // keeps 1/r^2 finite (docs/model.md)
   const Real alphaTerm = 2 * params.artificialViscosity * h * params.speedOfSound;
@@ -33,9 +34,9 @@ void computeNonPressureAccelerations(ParticleStore& particles, const NeighbourLi
       const Vec3 gradW = kernel.gradient(xij, std::sqrt(r2));
       const Real deltaJ = rho[j] / m[j];  // number density (Solenthaler & Pajarola 2008)
       const Real vDotX = (vi - v[j]).dot(xij);
-      // Laplacian viscosity with the pair-mean kinematic viscosity.
+      // Laplacian viscosity with the pair's kinematic viscosity (per phase).
       if (params.laplacianViscosity) {
-        const Real nu = Real(0.5) * (nuOf[i] + nuOf[j]);
+        const Real nu = pairViscosity(nuOf[i], materials[mat[i]].isSand, nuOf[j], materials[mat[j]].isSand);
         viscous += (nu / deltaJ) * (vDotX / (r2 + epsilon)) * gradW;
       }
       // Artificial viscosity on approaching pairs only (BT07 eq. 11):

@@ -17,8 +17,8 @@ class ExplicitViscositySolver final : public ViscositySolver {
     if (maxKinematicViscosity <= 0) return std::numeric_limits<Real>::infinity();
     return Real(0.125) * smoothingLength * smoothingLength / maxKinematicViscosity;  // BT07 sec. 5
   }
-  void apply(ParticleStore&, const NeighbourLists&, const CubicSplineKernel&, Real, Real,
-             ViscositySolveReport& report) override {
+  void apply(ParticleStore&, const NeighbourLists&, const CubicSplineKernel&, const std::vector<MaterialParams>&,
+             Real, Real, ViscositySolveReport& report) override {
     report = {};
   }
 };

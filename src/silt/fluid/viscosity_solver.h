@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "silt/core/kernel.h"
+#include "silt/core/material.h"
 #include "silt/core/neighbour_grid.h"
 #include "silt/core/particle_store.h"
 
@@ -38,7 +39,8 @@ class ViscositySolver {
   // particles.acceleration holds the other non-pressure accelerations; on
   // return it holds them plus the viscous one.
   virtual void apply(ParticleStore& particles, const NeighbourLists& neighbours, const CubicSplineKernel& kernel,
-                     Real smoothingLength, Real dt, ViscositySolveReport& report) = 0;
+                     const std::vector<MaterialParams>& materials, Real smoothingLength, Real dt,
+                     ViscositySolveReport& report) = 0;
 };
 
 struct ViscositySolverSettings {

@@ -200,7 +200,8 @@ class ImplicitViscosityStage final : public Stage {
   const char* name() const override { return "implicit viscosity"; }
   double StageTimes::*timeSlot() const override { return &StageTimes::viscosity; }
   void run(World& world, Real dt) override {
-    world.viscositySolver->apply(world.particles, world.fluidNeighbours, world.kernel, world.params.smoothingLength,
+    world.viscositySolver->apply(world.particles, world.fluidNeighbours, world.kernel, world.materials,
+                                 world.params.smoothingLength,
                                  dt, world.viscosityReport);
     world.viscosityIterations += std::uint64_t(world.viscosityReport.iterations);
   }
