@@ -1,10 +1,12 @@
 // Sand with "granularModel": "druckerPrager" (granular/plastic_stress.h).
 #include <gtest/gtest.h>
+#include <omp.h>
 
 #include <cmath>
 #include <string>
 
 #include "silt/granular/plastic_stress.h"
+#include "silt/io/checkpoint.h"
 #include "silt/sim/step.h"
 #include "test_support.h"
 
@@ -68,6 +70,38 @@ TEST(PlasticStress, SolveConservesMomentumAndStaysOnOrInsideTheSurface) {
     EXPECT_NEAR(ps.granularStress[i].trace(), 0, 1e-3);
     EXPECT_LE(rootJ2(ps.granularStress[i]), w.plastic.yieldStress[i] * Real(1 + 1e-5) + Real(1e-6));
   }
+}
+
+// The stress solve stops on ordered sums and gathers per particle: a
+// collapsing column (with DFSPH's long steps, so that the solve iterates) is
+// the same, state and stress-solve iterations, with one and two threads, and
+// its stress survives a checkpoint.
+TEST(PlasticStress, IdenticalWithOneAndTwoThreadsAndRestartsExactly) {
+  const std::vector<std::string> overrides = {"materials.sand.granularModel=\"druckerPrager\"",
+                                              "simulation.pressureSolver=\"dfsph\"",
+                                              "simulation.viscositySolver=\"implicit\"", "simulation.reorderEvery=3"};
+  auto run = [&](int threads) {
+    omp_set_num_threads(threads);
+    World w = test::loadWorld("scenes/sand_column.json", overrides);
+    advanceTo(w, 0.1);
+    omp_set_num_threads(omp_get_num_procs());
+    return std::make_pair(encodeCheckpoint(w, 3), w.granularIterations);
+  };
+  const auto one = run(1), two = run(2);
+  EXPECT_GT(one.second, 0u);
+  EXPECT_EQ(one.second, two.second);
+  EXPECT_TRUE(one.first == two.first);
+
+  World a = test::loadWorld("scenes/sand_column.json", overrides);
+  advanceTo(a, 0.05);
+  const std::filesystem::path dir = test::freshDir("plastic_restart");
+  std::filesystem::create_directories(dir);
+  writeCheckpoint(a, 1, (dir / "checkpoint.silt").string());
+  World b = test::loadWorld("scenes/sand_column.json", overrides);
+  readCheckpoint((dir / "checkpoint.silt").string(), b);
+  advanceTo(a, 0.1);
+  advanceTo(b, 0.1);
+  EXPECT_TRUE(encodeCheckpoint(a, 2) == encodeCheckpoint(b, 2));
 }
 
 namespace {

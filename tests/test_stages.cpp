@@ -29,6 +29,11 @@ TEST(Stages, SceneSettingsAddTheirStages) {
             "neighbours, darcy flow, absorption, sand emission, material laws, density, non-pressure forces, "
             "pressure, velocity, granular stress, wall friction, stickiness, rigid clusters, positions, "
             "emit and remove");
+  // The same with the Drucker-Prager sand: its stress solve replaces the rigid test, friction and clusters.
+  EXPECT_EQ(stagesOf("scenes/fig1_bunny.json", {"simulation.viscositySolver=explicit", "simulation.xsph=0",
+                                                "materials.sand.granularModel=\"druckerPrager\""}),
+            "neighbours, darcy flow, absorption, sand emission, material laws, density, non-pressure forces, "
+            "pressure, velocity, wall friction, stickiness, plastic stress, positions, emit and remove");
 }
 
 // The list is the step: a world whose list is rebuilt steps the same bits,
