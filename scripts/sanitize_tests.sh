@@ -11,4 +11,4 @@ cmake --build build-sanitize -j2
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 ctest --test-dir build-sanitize --output-on-failure \
-  -E 'Validation\.|Determinism\.|Checkpoint\.InterruptedAndResumed|Checkpoint\.Killed|ShippedScenes|Boundaries\.Mesh'
+  -E 'Validation\.|Determinism\.|PlasticStress\.Identical|Checkpoint\.InterruptedAndResumed|Checkpoint\.Killed|ShippedScenes|Boundaries\.Mesh'

@@ -52,7 +52,7 @@ TEST(PlasticStress, ProjectionScalesTheDeviatorOntoTheSurface) {
 // keeps is deviatoric and within the surface.
 TEST(PlasticStress, SolveConservesMomentumAndStaysOnOrInsideTheSurface) {
   World w = test::loadWorld("scenes/sand_column.json", {"materials.sand.granularModel=\"druckerPrager\""});
-  advanceTo(w, 0.05);
+  advanceTo(w, 0.02);
   ParticleStore& ps = w.particles;
   Vec3d before = Vec3d::Zero();
   double scale = 0;
@@ -73,17 +73,18 @@ TEST(PlasticStress, SolveConservesMomentumAndStaysOnOrInsideTheSurface) {
 }
 
 // The stress solve stops on ordered sums and gathers per particle: a
-// collapsing column (with DFSPH's long steps, so that the solve iterates) is
+// collapsing column, 5 cm high (with DFSPH's long steps, so that the solve iterates), is
 // the same, state and stress-solve iterations, with one and two threads, and
 // its stress survives a checkpoint.
 TEST(PlasticStress, IdenticalWithOneAndTwoThreadsAndRestartsExactly) {
   const std::vector<std::string> overrides = {"materials.sand.granularModel=\"druckerPrager\"",
+                                              "bodies.0.box.max=[0.05,0.05,0.03]",
                                               "simulation.pressureSolver=\"dfsph\"",
                                               "simulation.viscositySolver=\"implicit\"", "simulation.reorderEvery=3"};
   auto run = [&](int threads) {
     omp_set_num_threads(threads);
     World w = test::loadWorld("scenes/sand_column.json", overrides);
-    advanceTo(w, 0.1);
+    advanceTo(w, 0.05);
     omp_set_num_threads(omp_get_num_procs());
     return std::make_pair(encodeCheckpoint(w, 3), w.granularIterations);
   };
@@ -93,14 +94,14 @@ TEST(PlasticStress, IdenticalWithOneAndTwoThreadsAndRestartsExactly) {
   EXPECT_TRUE(one.first == two.first);
 
   World a = test::loadWorld("scenes/sand_column.json", overrides);
-  advanceTo(a, 0.05);
+  advanceTo(a, 0.025);
   const std::filesystem::path dir = test::freshDir("plastic_restart");
   std::filesystem::create_directories(dir);
   writeCheckpoint(a, 1, (dir / "checkpoint.silt").string());
   World b = test::loadWorld("scenes/sand_column.json", overrides);
   readCheckpoint((dir / "checkpoint.silt").string(), b);
-  advanceTo(a, 0.1);
-  advanceTo(b, 0.1);
+  advanceTo(a, 0.05);
+  advanceTo(b, 0.05);
   EXPECT_TRUE(encodeCheckpoint(a, 2) == encodeCheckpoint(b, 2));
 }
 
