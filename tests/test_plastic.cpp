@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 #include <omp.h>
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -70,6 +71,52 @@ TEST(PlasticStress, SolveConservesMomentumAndStaysOnOrInsideTheSurface) {
     EXPECT_NEAR(ps.granularStress[i].trace(), 0, 1e-3);
     EXPECT_LE(rootJ2(ps.granularStress[i]), w.plastic.yieldStress[i] * Real(1 + 1e-5) + Real(1e-6));
   }
+}
+
+// With druckerPrager the wall friction acts on every sand particle at once,
+// before the stress solve (not deferred to rigid clusters, which this model
+// has not): a cohesive block sliding at 0.6 m/s on a floor with Coulomb
+// friction mu_w = 0.6 stops after v^2 / (2 mu_w g) = 3.06 cm, as a rigid body
+// does, and keeps its shape. The block is strong (cohesionWet 5000 Pa: c = 5 kPa
+// at its S = 0.4, the ideal saturation) against the shear that stops it, at
+// most rho h mu_w g = 0.38 kPa at its base. (With the shipped 500 Pa its
+// strength at the base is close to that shear, and it shears by 17 %.) The
+// band on the distance, 20 %, is for the normal load: the wall friction takes
+// it from the pressure of the grains beside the floor, and the pressure that
+// WCSPH carries at rest is 0.6-1 of the overburden (docs/model.md). Without
+// the wall friction the block would cross the 30 cm box.
+TEST(Validation, DruckerPragerBlockStopsAtTheCoulombDistance) {
+  World w = test::loadWorld("tests/data/sliding_block.json",
+                            {"materials.sand.granularModel=\"druckerPrager\"", "materials.sand.cohesionWet=5000"});
+  const std::size_t n = w.particles.size();
+  auto centre = [&]() {
+    Vec3d c = Vec3d::Zero();
+    for (std::size_t i = 0; i < n; ++i) c += w.particles.position[i].cast<double>() / double(n);
+    return c;
+  };
+  auto byId = [&]() {
+    std::vector<Vec3d> x(n);
+    for (std::size_t i = 0; i < n; ++i) x[w.particles.id[i]] = w.particles.position[i].cast<double>();
+    return x;
+  };
+  const Vec3d centre0 = centre();
+  const std::vector<Vec3d> start = byId();
+  advanceTo(w, 0.25);  // it stops at v / (mu_w g) = 0.10 s
+  ASSERT_EQ(w.particles.size(), n);
+  const double slide = centre()[0] - centre0[0];
+  const double coulomb = 0.6 * 0.6 / (2 * 0.6 * 9.81);
+  RecordProperty("slideOverCoulomb", std::to_string(slide / coulomb));
+  EXPECT_NEAR(slide / coulomb, 1.0, 0.2);
+  double speed = 0;
+  for (std::size_t i = 0; i < n; ++i) speed = std::max(speed, double(w.particles.velocity[i].norm()));
+  EXPECT_LT(speed, 0.01);
+  const std::vector<Vec3d> end = byId();
+  double worst = 0;
+  for (std::size_t a = 0; a < n; ++a)
+    for (std::size_t b = a + 1; b < n; ++b)
+      worst = std::max(worst, std::abs((end[a] - end[b]).norm() - (start[a] - start[b]).norm()));
+  RecordProperty("worstDistanceChange", std::to_string(worst / 0.04));
+  EXPECT_LT(worst, 0.01 * 0.04);
 }
 
 // The stress solve stops on ordered sums and gathers per particle: a

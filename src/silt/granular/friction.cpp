@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "silt/granular/velocity_gradient.h"
+
 namespace silt {
 namespace {
 Mat3 deviatoric(const Mat3& m) { return m - (m.trace() / Real(3)) * Mat3::Identity(); }
@@ -50,19 +52,15 @@ void applyGranularFriction(ParticleStore& particles, const NeighbourLists& neigh
     scratch.rigidStress[i].setZero();
     particles.rigid[i] = 0;
     if (!mi.isSand) continue;
-    Mat3 velocityGradient = Mat3::Zero();  // sum_j V_j (v_j - v_i) (x) grad_i W_ij
-    Real pressureSum = 0, volumeSum = 0;     // Shepard interpolation of p over the sand, self included
-    for (std::uint32_t k = neighbours.begin(i); k < neighbours.end(i); ++k) {
-      const std::uint32_t j = neighbours.index[k];
-      if (!materials[mat[j]].isSand) continue;
-      const Vec3 xij = x[i] - x[j];
-      const Real r = xij.norm();
-      const Real weight = (m[j] / rho[j]) * kernel.value(r);
-      pressureSum += weight * particles.pressure[j];
-      volumeSum += weight;
-      if (j == i) continue;
-      velocityGradient += (m[j] / rho[j]) * (v[j] - v[i]) * kernel.gradient(xij, r).transpose();
-    }
+    Real pressureSum = 0, volumeSum = 0;  // Shepard interpolation of p over the sand, self included
+    auto isSand = [&](std::size_t j) { return materials[mat[j]].isSand; };
+    const Mat3 velocityGradient = sandVelocityGradient(
+        i, v, x, m, rho, neighbours, kernel, isSand,
+        [&](std::uint32_t j, const Vec3&, Real r, Real volume, const Vec3&) {
+          const Real weight = volume * kernel.value(r);
+          pressureSum += weight * particles.pressure[j];
+          volumeSum += weight;
+        });
     const Mat3 strainRate = Real(0.5) * (velocityGradient + velocityGradient.transpose());
     scratch.rigidStress[i] = (rho[i] * spacing * spacing / dt) * strainRate;
     const Real mu = particles.frictionCoefficient[i], c = particles.cohesion[i];  // from S (porous/saturation_laws.h)

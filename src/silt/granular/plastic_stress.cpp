@@ -7,6 +7,7 @@
 #include <limits>
 
 #include "silt/core/ordered_sum.h"
+#include "silt/granular/velocity_gradient.h"
 
 namespace silt {
 namespace {
@@ -75,23 +76,17 @@ void solvePlasticStress(ParticleStore& particles, const NeighbourLists& neighbou
       stress[i].setZero();
       continue;
     }
-    Mat3 moment = Mat3::Zero(), stiffness = Mat3::Zero(), rawGradient = Mat3::Zero();
+    Mat3 moment = Mat3::Zero(), stiffness = Mat3::Zero();
     Real pressureSum = 0, weightSum = 0;
-    for (std::uint32_t k = neighbours.begin(i); k < neighbours.end(i); ++k) {
-      const std::uint32_t j = neighbours.index[k];
-      if (!isSand(j)) continue;
-      const Vec3 xij = x[i] - x[j];
-      const Real r = xij.norm();
-      const Real volume = m[j] / rho[j];
-      const Real weight = volume * kernel.value(r);
-      pressureSum += weight * particles.pressure[j];
-      weightSum += weight;
-      if (j == i) continue;
-      const Vec3 gradW = kernel.gradient(xij, r);
-      moment -= volume * xij * gradW.transpose();  // sum V_j (x_j - x_i) grad W^T, ~ I inside the sand
-      stiffness += volume * gradW * gradW.transpose();
-      rawGradient += volume * (v[j] - v[i]) * gradW.transpose();
-    }
+    const Mat3 rawGradient = sandVelocityGradient(
+        i, v, x, m, rho, neighbours, kernel, isSand,
+        [&](std::uint32_t j, const Vec3& xij, Real r, Real volume, const Vec3& gradW) {
+          const Real weight = volume * kernel.value(r);
+          pressureSum += weight * particles.pressure[j];
+          weightSum += weight;
+          moment -= volume * xij * gradW.transpose();  // sum V_j (x_j - x_i) grad W^T, ~ I inside the sand
+          stiffness += volume * gradW * gradW.transpose();
+        });
     Mat3 correction = Mat3::Identity();
     const Eigen::SelfAdjointEigenSolver<Mat3> eigen(Real(0.5) * (moment + moment.transpose()),
                                                      Eigen::EigenvaluesOnly);
@@ -119,7 +114,9 @@ void solvePlasticStress(ParticleStore& particles, const NeighbourLists& neighbou
   // (s_i L_i + s_j L_j) grad W_ij: the force whose work is the stress power
   // sum_i V_i s_i : D_i of the corrected D (antisymmetric per pair, so it
   // conserves momentum; with L = I it is the usual symmetric form).
-  auto updateVelocities = [&]() {
+  // The final call writes into particles.velocity itself: row i reads only
+  // its own v*_i there, so the update in place is safe.
+  auto updateVelocities = [&](Vec3* out) {
 #pragma omp parallel for schedule(dynamic, 256)
     for (std::size_t i = 0; i < n; ++i) {
       if (!isSand(i)) continue;
@@ -131,11 +128,11 @@ void solvePlasticStress(ParticleStore& particles, const NeighbourLists& neighbou
         const Vec3 xij = x[i] - x[j];
         change += (m[j] / rho[j]) * (termI + scratch.stressTerm[j]) * kernel.gradient(xij, xij.norm());
       }
-      scratch.velocity[i] = v[i] + (dt / rho[i]) * change;
+      out[i] = v[i] + (dt / rho[i]) * change;
     }
   };
 
-  std::vector<double> partial;
+  std::vector<double>& partial = scratch.partialSums;
   report = {};
   // Nesterov's acceleration of the projected iteration (Mazhar et al. 2015,
   // APGD): the strain rate is evaluated at y_k = s_k + theta_k (s_k - s_k-1),
@@ -144,21 +141,14 @@ void solvePlasticStress(ParticleStore& particles, const NeighbourLists& neighbou
   int momentumAge = 0;
   Real lastResidual = std::numeric_limits<Real>::infinity();
   for (int iteration = 0; iteration < settings.maxIterations; ++iteration) {
-    updateVelocities();
+    updateVelocities(scratch.velocity.data());
     // (3) at y_k. The residual is the shear rate that y_k leaves in the sand
     // that stays inside the surface (sand on the surface may flow).
 #pragma omp parallel for schedule(dynamic, 256)
     for (std::size_t i = 0; i < n; ++i) {
       scratch.residual[i] = 0;
       if (!isSand(i) || scratch.jacobiScale[i] == 0) continue;
-      Mat3 rawGradient = Mat3::Zero();
-      const Vec3& ui = scratch.velocity[i];
-      for (std::uint32_t k = neighbours.begin(i); k < neighbours.end(i); ++k) {
-        const std::uint32_t j = neighbours.index[k];
-        if (j == i || !isSand(j)) continue;
-        const Vec3 xij = x[i] - x[j];
-        rawGradient += (m[j] / rho[j]) * (scratch.velocity[j] - ui) * kernel.gradient(xij, xij.norm()).transpose();
-      }
+      const Mat3 rawGradient = sandVelocityGradient(i, scratch.velocity.data(), x, m, rho, neighbours, kernel, isSand);
       const Mat3 velocityGradient = rawGradient * scratch.gradientCorrection[i];
       const Mat3 shearRate = deviatoric(Real(0.5) * (velocityGradient + velocityGradient.transpose()));
       Mat3 s = scratch.extrapolated[i] + scratch.jacobiScale[i] * shearRate;
@@ -183,19 +173,15 @@ void solvePlasticStress(ParticleStore& particles, const NeighbourLists& neighbou
       scratch.stressTerm[i] = scratch.extrapolated[i] * scratch.gradientCorrection[i];
     }
   }
-  // The velocities of the last s_k itself (not of y_k).
+  // The velocities of the last s_k itself (not of y_k), and the static flag.
 #pragma omp parallel for schedule(static)
-  for (std::size_t i = 0; i < n; ++i) scratch.stressTerm[i] = stress[i] * scratch.gradientCorrection[i];
-  updateVelocities();
-  std::size_t yielding = 0;
   for (std::size_t i = 0; i < n; ++i) {
-    particles.rigid[i] = 0;
-    if (!isSand(i)) continue;
-    particles.velocity[i] = scratch.velocity[i];
-    particles.rigid[i] = scratch.atYield[i] ? 0 : 1;
-    yielding += scratch.atYield[i];
+    scratch.stressTerm[i] = stress[i] * scratch.gradientCorrection[i];
+    particles.rigid[i] = isSand(i) && !scratch.atYield[i] ? 1 : 0;
   }
-  report.yielding = yielding;
+  updateVelocities(particles.velocity.data());
+  const double yielding = orderedSum(n, partial, [&](std::size_t i) { return scratch.atYield[i] ? 1.0 : 0.0; });
+  report.yielding = std::size_t(yielding);
 }
 
 }  // namespace silt

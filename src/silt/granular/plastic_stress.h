@@ -61,6 +61,7 @@ struct PlasticStressScratch {
   std::vector<Vec3> velocity;             // (2)
   std::vector<std::uint8_t> atYield;
   std::vector<Real> residual;  // sqrt(J2(D)) of static sand, 0 elsewhere
+  std::vector<double> partialSums;  // orderedSum's per-block partials, kept so that a step does not allocate
 };
 
 // sqrt(J2) of a symmetric stress: sqrt(s:s / 2), s its deviator.

@@ -1,0 +1,54 @@
+#pragma once
+// The SPH velocity gradient of the sand around a particle, shared by both
+// granular models (LD09's strain rate in friction.cpp, the Drucker-Prager
+// solve in plastic_stress.cpp):
+//
+//   grad u_i = sum_j V_j (u_j - u_i) (x) grad_i W_ij,   V_j = m_j / rho_j
+//
+// (the difference form, Monaghan 1992), over the sand neighbours j only (water and walls do not shear the grains'
+// skeleton). It is the plain gradient; a caller that corrects it multiplies
+// by L_i on the right (Bonet & Lok 1999).
+#include <cstddef>
+#include <cstdint>
+
+#include "silt/core/kernel.h"
+#include "silt/core/neighbour_grid.h"
+
+namespace silt {
+
+// visit(j, xij, r, volume, gradW) is called for every sand neighbour j, i itself
+// included (with gradW = 0), so that a caller gathers its other neighbour sums
+// (pressure, moment matrix) in the same pass. A template, so that the visit
+// inlines: no indirect call inside the per-particle loop.
+template <class IsSand, class Visit>
+inline Mat3 sandVelocityGradient(std::size_t i, const Vec3* velocity, const Vec3* position, const Real* mass,
+                                 const Real* density, const NeighbourLists& neighbours,
+                                 const CubicSplineKernel& kernel, const IsSand& isSand, Visit&& visit) {
+  Mat3 gradient = Mat3::Zero();
+  const Vec3& ui = velocity[i];
+  for (std::uint32_t k = neighbours.begin(i); k < neighbours.end(i); ++k) {
+    const std::uint32_t j = neighbours.index[k];
+    if (!isSand(j)) continue;
+    const Vec3 xij = position[i] - position[j];
+    const Real r = xij.norm();
+    const Real volume = mass[j] / density[j];
+    if (j == i) {
+      visit(j, xij, r, volume, Vec3::Zero().eval());
+      continue;
+    }
+    const Vec3 gradW = kernel.gradient(xij, r);
+    visit(j, xij, r, volume, gradW);
+    gradient += volume * (velocity[j] - ui) * gradW.transpose();
+  }
+  return gradient;
+}
+
+template <class IsSand>
+inline Mat3 sandVelocityGradient(std::size_t i, const Vec3* velocity, const Vec3* position, const Real* mass,
+                                 const Real* density, const NeighbourLists& neighbours,
+                                 const CubicSplineKernel& kernel, const IsSand& isSand) {
+  return sandVelocityGradient(i, velocity, position, mass, density, neighbours, kernel, isSand,
+                              [](std::uint32_t, const Vec3&, Real, Real, const Vec3&) {});
+}
+
+}  // namespace silt
