@@ -77,6 +77,14 @@ TEST(SceneSchema, DocsTablesAreTheSchemas) {
       << "docs/scene-format.md, ## materials: replace the table by the one `silt keys` prints";
   EXPECT_EQ(docsTable("bodies"), markdownKeyTable(bodyKeys()))
       << "docs/scene-format.md, ## bodies: replace the table by the one `silt keys` prints";
+  EXPECT_EQ(docsTable("shapes: box"), markdownKeyTable(boxKeys()))
+      << "docs/scene-format.md, ## shapes: box: replace the table by the one `silt keys` prints";
+  EXPECT_EQ(docsTable("shapes: sphere"), markdownKeyTable(sphereKeys()))
+      << "docs/scene-format.md, ## shapes: sphere: replace the table by the one `silt keys` prints";
+  EXPECT_EQ(docsTable("shapes: plane"), markdownKeyTable(planeKeys()))
+      << "docs/scene-format.md, ## shapes: plane: replace the table by the one `silt keys` prints";
+  EXPECT_EQ(docsTable("shapes: mesh"), markdownKeyTable(meshKeys()))
+      << "docs/scene-format.md, ## shapes: mesh: replace the table by the one `silt keys` prints";
   EXPECT_EQ(docsTable("emitters: jet"), markdownKeyTable(jetKeys()))
       << "docs/scene-format.md, ## emitters: jet: replace the table by the one `silt keys` prints";
   EXPECT_EQ(docsTable("emitters: rain"), markdownKeyTable(rainKeys()))
@@ -104,6 +112,54 @@ TEST(SceneSchema, ParserChecksEveryKeysRange) {
                                      [](OrderedJson& s) -> OrderedJson& { return s["emitters"][0]; });
   expectEveryKeyChecked<EmitterSpec>(rainKeys(), "emitters[1].",
                                      [](OrderedJson& s) -> OrderedJson& { return s["emitters"][1]; });
+  // The shapes: a sphere body, a mesh body (its transform beside "mesh"), a plane boundary.
+  auto withShapes = [](OrderedJson& s) -> OrderedJson& {
+    s["bodies"][0] = OrderedJson::parse(R"({ "material": "water", "sphere": { "center": [0.3, 0.5, 0.5], "radius": 0.05 } })");
+    s["bodies"][1] = OrderedJson::parse(R"({ "material": "sand", "mesh": "tests/data/cube.obj", "scale": 0.05,
+                                             "translate": [0.7, 0.5, 0.5] })");
+    s["boundaries"].push_back(OrderedJson::parse(R"({ "plane": { "point": [0, 0.01, 0], "normal": [0, 1, 0] } })"));
+    return s;
+  };
+  expectEveryKeyChecked<ShapeSpec>(sphereKeys(), "bodies[0].sphere.",
+                                   [&](OrderedJson& s) -> OrderedJson& { return withShapes(s)["bodies"][0]["sphere"]; });
+  expectEveryKeyChecked<Transform>(meshKeys(), "bodies[1].",
+                                   [&](OrderedJson& s) -> OrderedJson& { return withShapes(s)["bodies"][1]; });
+}
+
+// A transform's scale is one number or one per axis, each in range; box faces
+// are one name or an array of them, and only on a box.
+TEST(SceneSchema, ShapeKeysReadTheirForms) {
+  OrderedJson scene = minimalScene();
+  scene["bodies"][1] = OrderedJson::parse(R"({ "material": "sand", "mesh": "tests/data/cube.obj",
+                                               "scale": [0.05, 0.1, 0.05], "translate": [0.7, 0.5, 0.5] })");
+  scene["boundaries"][0]["open"] = "top";
+  scene["boundaries"][0]["slipFaces"] = OrderedJson::array({"-z", "+z", "none"});
+  const Scene parsed = parseScene(scene, "schema-test.json");
+  EXPECT_EQ(parsed.bodies[1].shape.transform.scale, Vec3d(0.05, 0.1, 0.05));
+  EXPECT_EQ(parsed.boundaries[0].openFaces, std::vector<std::string>{"+y"});
+  EXPECT_EQ(parsed.boundaries[0].slipFaces, (std::vector<std::string>{"-z", "+z"}));
+  // run.json writes the shapes through the same tables, and reads back to the same scene.
+  const OrderedJson j = sceneToJson(parsed);
+  for (const auto& k : meshKeys()) EXPECT_TRUE(j["bodies"][1].contains(k.key)) << k.key;
+  EXPECT_EQ(j["boundaries"][0]["open"], OrderedJson::array({"+y"}));
+  EXPECT_EQ(sceneToJson(parseScene(j, "run.json")), j);
+  auto rejected = [&](OrderedJson bad, const std::string& message) {
+    try {
+      (void)parseScene(bad, "schema-test.json");
+      ADD_FAILURE() << "accepted: " << message;
+    } catch (const SceneError& e) {
+      EXPECT_NE(std::string(e.what()).find(message), std::string::npos) << e.what();
+    }
+  };
+  OrderedJson bad = scene;
+  bad["bodies"][1]["scale"] = OrderedJson::array({0.05, 0, 0.05});
+  rejected(bad, "bodies[1].scale: found [0.05,0,0.05]; expected an array of 3 numbers, each in [1e-9, 1e9], or one such number");
+  bad = scene;
+  bad["boundaries"].push_back(OrderedJson::parse(R"({ "sphere": { "center": [0.5, 0.5, 0.5], "radius": 0.1 }, "open": "top" })"));
+  rejected(bad, "boundaries[1].open: found \"top\"; expected \"open\" only on a box boundary");
+  bad = scene;
+  bad["boundaries"][0]["open"] = "up";
+  rejected(bad, "boundaries[0].open: found \"up\"; expected one of \"none\", \"top\"");
 }
 
 TEST(SceneSchema, RunJsonCarriesEveryKey) {
@@ -124,6 +180,11 @@ TEST(SceneSchema, RunJsonCarriesEveryKey) {
   }
   for (const auto& k : jetKeys()) EXPECT_TRUE(j["emitters"][0].contains(k.key)) << k.key;
   for (const auto& k : rainKeys()) EXPECT_TRUE(j["emitters"][1].contains(k.key)) << k.key;
+  for (const auto& k : boxKeys()) {
+    EXPECT_TRUE(j["domain"].contains(k.key)) << k.key;
+    EXPECT_TRUE(j["bodies"][0]["box"].contains(k.key)) << k.key;
+    EXPECT_TRUE(j["emitters"][1]["box"].contains(k.key)) << k.key;
+  }
   // And it reads back to the same scene.
   EXPECT_EQ(sceneToJson(parseScene(j, "run.json")), j);
 }

@@ -217,10 +217,13 @@ int main(int argc, char** argv) {
   }
   if (*runApp) return runCommand(run);
   if (*keysApp) {
-    std::printf("## simulation\n%s\n## materials\n%s\n## bodies\n%s\n## emitters: jet\n%s\n## emitters: rain\n%s\n"
+    std::printf("## simulation\n%s\n## materials\n%s\n## bodies\n%s\n## shapes: box\n%s\n## shapes: sphere\n%s\n"
+                "## shapes: plane\n%s\n## shapes: mesh\n%s\n## emitters: jet\n%s\n## emitters: rain\n%s\n"
                 "## boundaries\n%s\n## output\n%s\n## camera\n%s",
                 silt::markdownKeyTable(silt::simulationKeys()).c_str(),
                 silt::markdownKeyTable(silt::materialKeys()).c_str(), silt::markdownKeyTable(silt::bodyKeys()).c_str(),
+                silt::markdownKeyTable(silt::boxKeys()).c_str(), silt::markdownKeyTable(silt::sphereKeys()).c_str(),
+                silt::markdownKeyTable(silt::planeKeys()).c_str(), silt::markdownKeyTable(silt::meshKeys()).c_str(),
                 silt::markdownKeyTable(silt::jetKeys()).c_str(), silt::markdownKeyTable(silt::rainKeys()).c_str(),
                 silt::markdownKeyTable(silt::boundaryKeys()).c_str(), silt::markdownKeyTable(silt::outputKeys()).c_str(),
                 silt::markdownKeyTable(silt::cameraKeys()).c_str());

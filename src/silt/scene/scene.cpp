@@ -17,18 +17,15 @@ Vec3d Transform::apply(const Vec3d& p) const {
 }
 
 namespace {
-OrderedJson vec(const Vec3d& v) { return OrderedJson::array({v[0], v[1], v[2]}); }
 
 void writeShape(OrderedJson& out, const ShapeSpec& s) {
   switch (s.kind) {
-    case ShapeSpec::Kind::Box: out["box"] = {{"min", vec(s.min)}, {"max", vec(s.max)}}; break;
-    case ShapeSpec::Kind::Sphere: out["sphere"] = {{"center", vec(s.center)}, {"radius", s.radius}}; break;
-    case ShapeSpec::Kind::Plane: out["plane"] = {{"point", vec(s.point)}, {"normal", vec(s.normal)}}; break;
+    case ShapeSpec::Kind::Box: out["box"] = keysToJson(boxKeys(), BoxSpec{s.min, s.max}); break;
+    case ShapeSpec::Kind::Sphere: out["sphere"] = keysToJson(sphereKeys(), s); break;
+    case ShapeSpec::Kind::Plane: out["plane"] = keysToJson(planeKeys(), s); break;
     case ShapeSpec::Kind::Mesh:
       out["mesh"] = s.meshPath;  // absolute, so run.json loads from anywhere
-      out["scale"] = vec(s.transform.scale);
-      out["rotate"] = vec(s.transform.rotateDegrees);
-      out["translate"] = vec(s.transform.translate);
+      out.update(keysToJson(meshKeys(), s.transform));
       break;
   }
 }
@@ -37,7 +34,7 @@ void writeShape(OrderedJson& out, const ShapeSpec& s) {
 OrderedJson sceneToJson(const Scene& scene) {
   OrderedJson j;
   j["simulation"] = keysToJson(simulationKeys(), scene.simulation);
-  j["domain"] = {{"min", vec(scene.domainMin)}, {"max", vec(scene.domainMax)}};
+  j["domain"] = keysToJson(boxKeys(), BoxSpec{scene.domainMin, scene.domainMax});
   OrderedJson materials = OrderedJson::object();
   for (const auto& m : scene.materials) {
     OrderedJson o = keysToJson(materialKeys(), m, m.type == "sand");
@@ -64,7 +61,7 @@ OrderedJson sceneToJson(const Scene& scene) {
       o.update(keysToJson(jetKeys(), e));
     } else {
       o["type"] = "rain";
-      o["box"] = {{"min", vec(e.boxMin)}, {"max", vec(e.boxMax)}};
+      o["box"] = keysToJson(boxKeys(), BoxSpec{e.boxMin, e.boxMax});
       o.update(keysToJson(rainKeys(), e));
     }
     emitters.push_back(o);
@@ -74,11 +71,8 @@ OrderedJson sceneToJson(const Scene& scene) {
   for (const auto& b : scene.boundaries) {
     OrderedJson o;
     writeShape(o, b.shape);
-    if (b.shape.kind == ShapeSpec::Kind::Box) {
-      o["open"] = b.openFaces;
-      o["slipFaces"] = b.slipFaces;
-    }
-    const OrderedJson keys = keysToJson(boundaryKeys(), b);
+    OrderedJson keys = keysToJson(boundaryKeys(), b);
+    if (b.shape.kind != ShapeSpec::Kind::Box) keys.erase("open"), keys.erase("slipFaces");  // box faces
     for (const auto& [key, value] : keys.items()) o[key] = value;
     boundaries.push_back(o);
   }

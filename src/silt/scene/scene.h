@@ -36,6 +36,11 @@ struct MaterialSpec {
 };
 
 // Scale, then rotate (degrees about x, then y, then z), then translate.
+// The keys of a "box" object (the domain, a box shape, a rain emitter's box).
+struct BoxSpec {
+  Vec3d min{0, 0, 0}, max{0, 0, 0};
+};
+
 struct Transform {
   Vec3d scale{1, 1, 1};
   Vec3d rotateDegrees{0, 0, 0};

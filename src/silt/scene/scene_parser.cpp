@@ -120,7 +120,6 @@ class ObjectReader {
   std::set<std::string> known_;
 };
 
-constexpr double kHuge = 1e30;
 
 // "in [1e-5, 10] (m)", ">= 0 (s)": what an error message says a key allows.
 template <class Section>
@@ -158,11 +157,24 @@ void readKeys(ObjectReader& r, const std::vector<KeySpec<Section>>& keys, Sectio
             const OrderedJson& list = r.raw(k.key);
             std::string names;
             for (const auto& a : k.allowed) names += (names.empty() ? "" : ", ") + ("\"" + a + "\"");
-            if (!list.is_array()) fail(r.file(), r.pathOf(k.key), describe(list), "an array of " + names);
             value.clear();
+            if (list.is_string()) {  // one name is a list of one
+              value.push_back(r.checkedString(list, r.pathOf(k.key), k.allowed));
+              return;
+            }
+            if (!list.is_array()) fail(r.file(), r.pathOf(k.key), describe(list), "one of " + names + ", or an array of them");
             for (const auto& item : list) value.push_back(r.checkedString(item, r.pathOf(k.key), k.allowed));
-          } else
+          } else {
+            if (k.scalar && r.has(k.key) && r.raw(k.key).is_number()) {
+              const double x = r.checkedNumber(r.raw(k.key), r.pathOf(k.key), k.lo, k.hi, allowed.c_str());
+              value = Vec3d(x, x, x);
+              return;
+            }
             value = r.vec3(k.key, value, k.required);
+            if (k.lo < k.hi && r.has(k.key) && ((value.array() < k.lo).any() || (value.array() > k.hi).any()))
+              fail(r.file(), r.pathOf(k.key), describe(r.raw(k.key)),
+                   std::string("an array of 3 numbers, each ") + allowed + (k.scalar ? ", or one such number" : ""));
+          }
         },
         k.field);
   }
@@ -186,30 +198,15 @@ std::string resolveMeshPath(const std::string& sceneFile, const std::string& mes
        "an existing .obj or .ply file (looked for " + list + ")");
 }
 
-Transform readTransform(ObjectReader& r) {
-  Transform t;
-  if (r.has("scale")) {
-    const OrderedJson& s = r.raw("scale");
-    if (s.is_number()) {
-      const double k = r.checkedNumber(s, r.pathOf("scale"), 1e-12, kHuge, "> 0");
-      t.scale = Vec3d(k, k, k);
-    } else {
-      t.scale = r.vec3("scale", t.scale);
-      if ((t.scale.array() <= 0).any()) fail(r.file(), r.pathOf("scale"), describe(s), "positive scale factors");
-    }
-  }
-  t.rotateDegrees = r.vec3("rotate", t.rotateDegrees);
-  t.translate = r.vec3("translate", t.translate);
-  return t;
-}
-
 void readBox(ObjectReader& parent, const std::string& key, Vec3d& lo, Vec3d& hi) {
   ObjectReader box = parent.object(key);
-  lo = box.vec3("min", lo, true);
-  hi = box.vec3("max", hi, true);
-  if ((hi.array() <= lo.array()).any())
+  BoxSpec spec{lo, hi};
+  readKeys(box, boxKeys(), spec);
+  if ((spec.max.array() <= spec.min.array()).any())
     fail(box.file(), box.pathOf("max"), describe(parent.raw(key)["max"]), "max > min on every axis");
   box.rejectUnknownKeys();
+  lo = spec.min;
+  hi = spec.max;
 }
 
 // A shape is given by exactly one of the keys "box", "sphere", "mesh" (and "plane" where allowed).
@@ -229,14 +226,12 @@ ShapeSpec readShape(ObjectReader& r, bool allowPlane) {
   } else if (kind == "sphere") {
     shape.kind = ShapeSpec::Kind::Sphere;
     ObjectReader s = r.object("sphere");
-    shape.center = s.vec3("center", shape.center, true);
-    shape.radius = s.requiredNumber("radius", 1e-9, kHuge, "> 0 (m)");
+    readKeys(s, sphereKeys(), shape);
     s.rejectUnknownKeys();
   } else if (kind == "plane") {
     shape.kind = ShapeSpec::Kind::Plane;
     ObjectReader p = r.object("plane");
-    shape.point = p.vec3("point", shape.point, true);
-    shape.normal = p.vec3("normal", shape.normal, true);
+    readKeys(p, planeKeys(), shape);
     if (shape.normal.norm() < 1e-12) fail(p.file(), p.pathOf("normal"), "a zero vector", "a non-zero normal");
     shape.normal.normalize();
     p.rejectUnknownKeys();
@@ -247,7 +242,7 @@ ShapeSpec readShape(ObjectReader& r, bool allowPlane) {
     if (ext != ".obj" && ext != ".ply" && ext != ".OBJ" && ext != ".PLY")
       fail(r.file(), r.pathOf("mesh"), describe(r.raw("mesh")), "a path ending in .obj or .ply");
     shape.meshPath = resolveMeshPath(r.file(), shape.meshFile, r.pathOf("mesh"));
-    shape.transform = readTransform(r);
+    readKeys(r, meshKeys(), shape.transform);
   }
   return shape;
 }
@@ -281,12 +276,7 @@ Scene parseScene(const OrderedJson& document, const std::string& file) {
 
   if (!top.has("domain")) fail(file, "domain", "nothing", "an object { \"min\": [x,y,z], \"max\": [x,y,z] }");
   {
-    ObjectReader d = top.object("domain");
-    scene.domainMin = d.vec3("min", scene.domainMin, true);
-    scene.domainMax = d.vec3("max", scene.domainMax, true);
-    if ((scene.domainMax.array() <= scene.domainMin.array()).any())
-      fail(file, "domain.max", describe(document["domain"]["max"]), "max > min on every axis");
-    d.rejectUnknownKeys();
+    readBox(top, "domain", scene.domainMin, scene.domainMax);
   }
 
   if (!top.has("materials")) fail(file, "materials", "nothing", "an object of named materials");
@@ -367,25 +357,16 @@ Scene parseScene(const OrderedJson& document, const std::string& file) {
       ObjectReader b(list[k], "boundaries[" + std::to_string(k) + "]", file);
       BoundarySpec bs;
       bs.shape = readShape(b, true);
-      // "open" and "slipFaces": a box face name or an array of them.
-      auto readFaces = [&](const char* key, std::vector<std::string>& out) {
-        if (!b.has(key)) return;
-        if (bs.shape.kind != ShapeSpec::Kind::Box)
-          fail(file, b.pathOf(key), describe(b.raw(key)), std::string("\"") + key + "\" only on a box boundary");
-        const std::vector<std::string> faces{"none", "top", "bottom", "-x", "+x", "-y", "+y", "-z", "+z"};
-        const OrderedJson& value = b.raw(key);
-        std::vector<OrderedJson> items;
-        if (value.is_array()) items.assign(value.begin(), value.end()); else items.push_back(value);
-        for (std::size_t f = 0; f < items.size(); ++f) {
-          std::string face = b.checkedString(items[f], b.pathOf(key), faces);
-          if (face == "top") face = "+y";
-          if (face == "bottom") face = "-y";
-          if (face != "none") out.push_back(face);
-        }
-      };
-      readFaces("open", bs.openFaces);
-      readFaces("slipFaces", bs.slipFaces);
       readKeys(b, boundaryKeys(), bs);
+      // "open" and "slipFaces" name box faces: "top" is "+y", "bottom" "-y", "none" none.
+      for (auto [key, faces] : {std::pair{"open", &bs.openFaces}, std::pair{"slipFaces", &bs.slipFaces}}) {
+        std::vector<std::string> named;
+        for (const std::string& face : *faces)
+          if (face != "none") named.push_back(face == "top" ? "+y" : face == "bottom" ? "-y" : face);
+        *faces = named;
+        if (!faces->empty() && bs.shape.kind != ShapeSpec::Kind::Box)
+          fail(file, b.pathOf(key), describe(b.raw(key)), std::string("\"") + key + "\" only on a box boundary");
+      }
       b.rejectUnknownKeys();
       scene.boundaries.push_back(bs);
     }

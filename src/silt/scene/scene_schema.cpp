@@ -182,7 +182,15 @@ const std::vector<KeySpec<EmitterSpec>>& rainKeys() {
 
 const std::vector<KeySpec<BoundarySpec>>& boundaryKeys() {
   using B = BoundarySpec;
+  static const std::vector<std::string> faces{"none", "top", "bottom", "-x", "+x", "-y", "+y", "-z", "+z"};
   static const std::vector<KeySpec<B>> keys = {
+      {"open", "–", &B::openFaces, 0, 0, "", faces,
+       "box boundaries: the faces left open, one name or an array (`\"top\"` = `\"+y\"`, `\"bottom\"` = "
+       "`\"-y\"`)"},
+      {"slipFaces", "–", &B::slipFaces, 0, 0, "", faces,
+       "box boundaries: the faces without friction for sand and water (no `friction`, `sandFriction` or "
+       "`stickiness`): a symmetry plane, for a slice standing for the middle of a wider flow "
+       "(scenes/sand_column.json)"},
       {"friction", "–", &B::friction, 0, 100, "[0, 100]", {},
        "the Akinci boundary viscosity σ_b for water and mud. 0 means slip"},
       {"sandFriction", "–", &B::sandFriction, 0, 10, "[0, 10]", {},
@@ -192,6 +200,46 @@ const std::vector<KeySpec<BoundarySpec>>& boundaryKeys() {
        "samples a sand particle is pulled towards the wall by up to this acceleration (at d = Δx, where resting "
        "sand sits), scaled by c(S)/c_wet, so dry sand and mud slide and sand at the ideal saturation holds best. A "
        "few g (20–50) holds damp sand on a steep mesh"},
+  };
+  return keys;
+}
+
+const std::vector<KeySpec<BoxSpec>>& boxKeys() {
+  using X = BoxSpec;
+  static const std::vector<KeySpec<X>> keys = {
+      {"min", "m", &X::min, 0, 0, "any", {}, "the lower corner", nullptr, false, true},
+      {"max", "m", &X::max, 0, 0, "> min", {}, "the upper corner, above `min` on every axis", nullptr, false, true},
+  };
+  return keys;
+}
+
+const std::vector<KeySpec<ShapeSpec>>& sphereKeys() {
+  using S = ShapeSpec;
+  static const std::vector<KeySpec<S>> keys = {
+      {"center", "m", &S::center, 0, 0, "any", {}, "the centre", nullptr, false, true},
+      {"radius", "m", &S::radius, 1e-6, 1e4, "[1e-6, 1e4]", {}, "the radius", nullptr, false, true},
+  };
+  return keys;
+}
+
+const std::vector<KeySpec<ShapeSpec>>& planeKeys() {
+  using S = ShapeSpec;
+  static const std::vector<KeySpec<S>> keys = {
+      {"point", "m", &S::point, 0, 0, "any", {}, "a point of the plane", nullptr, false, true},
+      {"normal", "–", &S::normal, 0, 0, "not zero", {}, "the plane's normal (normalized; either sign: the wall keeps the particles on the side where most of them start)", nullptr,
+       false, true},
+  };
+  return keys;
+}
+
+const std::vector<KeySpec<Transform>>& meshKeys() {
+  using T = Transform;
+  static const std::vector<KeySpec<T>> keys = {
+      {"scale", "–", &T::scale, 1e-9, 1e9, "[1e-9, 1e9]", {},
+       "one factor, or one per axis `[sx, sy, sz]`, applied first", nullptr, false, false, true},
+      {"rotate", "degrees", &T::rotateDegrees, 0, 0, "any", {},
+       "about x, then y, then z, applied after the scale"},
+      {"translate", "m", &T::translate, 0, 0, "any", {}, "applied last"},
   };
   return keys;
 }
@@ -326,6 +374,9 @@ SILT_SCHEMA_SECTION(BodySpec)
 SILT_SCHEMA_SECTION(EmitterSpec)
 SILT_SCHEMA_SECTION(OutputSpec)
 SILT_SCHEMA_SECTION(CameraSpec)
+SILT_SCHEMA_SECTION(BoxSpec)
+SILT_SCHEMA_SECTION(ShapeSpec)
+SILT_SCHEMA_SECTION(Transform)
 #undef SILT_SCHEMA_SECTION
 
 }  // namespace silt

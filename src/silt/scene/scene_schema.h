@@ -28,11 +28,16 @@ struct KeySpec {
   const char* defaultText = nullptr;  // the docs' default where the value alone would mislead ("0 = auto")
   bool sandOnly = false;              // materials: read only for "type": "sand"
   bool required = false;
+  bool scalar = false;  // [x,y,z] keys: a single number stands for [x, x, x]
 };
 
 const std::vector<KeySpec<SimulationSpec>>& simulationKeys();
 const std::vector<KeySpec<MaterialSpec>>& materialKeys();
-const std::vector<KeySpec<BoundarySpec>>& boundaryKeys();  // the keys besides the shape and its faces
+const std::vector<KeySpec<BoundarySpec>>& boundaryKeys();  // the keys besides the shape
+const std::vector<KeySpec<BoxSpec>>& boxKeys();            // "box": {...}, also the domain and a rain box
+const std::vector<KeySpec<ShapeSpec>>& sphereKeys();       // "sphere": {...}
+const std::vector<KeySpec<ShapeSpec>>& planeKeys();        // "plane": {...}, boundaries only
+const std::vector<KeySpec<Transform>>& meshKeys();         // beside "mesh": "file": the transform
 const std::vector<KeySpec<BodySpec>>& bodyKeys();          // the keys besides the material and the shape
 const std::vector<KeySpec<EmitterSpec>>& jetKeys();        // "type": "jet", besides the material
 const std::vector<KeySpec<EmitterSpec>>& rainKeys();       // "type": "rain", besides the material and its box
