@@ -2,6 +2,9 @@
 
 #include <cmath>
 
+#include <omp.h>
+
+#include "silt/porous/drag.h"
 #include "silt/porous/saturation_laws.h"
 #include "silt/sim/step.h"
 #include "test_support.h"
@@ -288,4 +291,78 @@ TEST(Emission, NeverTopsUpAParticleAbsorbedInTheSameStep) {
   // Before the fix the donor topped it up (sandMergedCount 1) and the water total fell by 95 % of a particle.
   EXPECT_EQ(w.ledger.sandMergedCount, 0u) << "the only light particle is leaving";
   EXPECT_NEAR(water(), before, 1e-12 * before);
+}
+
+// One water particle beside one sand particle: the water relaxes towards the
+// sand as exp(-gamma dt), gamma = V_s W beta / rho_w, with beta the
+// Darcy-Forchheimer coefficient written out here, mu/K + c_F rho phi |u| /
+// sqrt(K), c_F = 1.75 / sqrt(150 phi^3) (Ergun); the sand gains what the
+// water loses.
+TEST(Drag, APairExchangesMomentumAtTheDarcyForchheimerRate) {
+  World w = test::loadWorld("scenes/first_run.json", {"simulation.interphaseDrag=\"darcyForchheimer\""});
+  const std::size_t water = 0, sand = 1;
+  MaterialIndex waterMaterial = 0, sandMaterialIndex = 0;
+  for (std::size_t k = 0; k < w.materials.size(); ++k)
+    (w.materials[k].isSand ? sandMaterialIndex : waterMaterial) = MaterialIndex(k);
+  const Real dx = w.params.spacing;
+  ParticleStore two;
+  two.add(Vec3(0, 0, 0), Vec3(Real(0.02), 0, 0), w.materials[waterMaterial].particleMass, waterMaterial);
+  two.add(Vec3(Real(0.6) * dx, 0, 0), Vec3::Zero(), w.materials[sandMaterialIndex].particleMass, sandMaterialIndex);
+  two.density[water] = w.materials[waterMaterial].restDensity;
+  two.density[sand] = w.materials[sandMaterialIndex].restDensity;
+  NeighbourLists lists;
+  lists.offset = {0, 2, 4};
+  lists.index = {0, 1, 0, 1};
+  const Real dt = Real(1e-5);
+  const MaterialParams& sandMaterial = w.materials[two.material[sand]];
+  const double phi = sandMaterial.porosity, K = sandMaterial.permeability;
+  const double mu = w.params.waterViscosity, rhoW = w.params.waterDensity;
+  const double beta = mu / K + 1.75 / std::sqrt(150 * phi * phi * phi) * rhoW * phi * 0.02 / std::sqrt(K);
+  const double sandVolume = double(two.mass[sand]) / double(two.density[sand]);
+  const double gamma = sandVolume * double(w.kernel.value(Real(0.6) * dx)) * beta / double(two.density[water]);
+  DragScratch scratch;
+  applyInterphaseDrag(two, lists, w.kernel, w.materials, w.params.waterDensity, w.params.waterViscosity, dt, scratch);
+  EXPECT_NEAR(double(two.velocity[water][0]), 0.02 * std::exp(-gamma * dt), 0.02 * 1e-5);
+  EXPECT_LT(double(two.velocity[water][0]), 0.02 * 0.999);  // it did slow down
+  const double lost = double(two.mass[water]) * (0.02 - double(two.velocity[water][0]));
+  EXPECT_NEAR(double(two.mass[sand]) * double(two.velocity[sand][0]), lost, 1e-5 * lost);
+  EXPECT_EQ(two.velocity[water][1], 0);
+}
+
+// In a real scene (the first run's wave on its bed and castle, with the drag
+// on), the exchange conserves the momentum of water and sand to rounding, and
+// is the same with one and two threads.
+TEST(Drag, ConservesMomentumAndIsTheSameWithOneAndTwoThreads) {
+  World w = test::loadWorld("scenes/first_run.json", {"simulation.interphaseDrag=\"darcyForchheimer\""});
+  advanceTo(w, 0.15);  // the wave is on the bed
+  ParticleStore& ps = w.particles;
+  auto momentum = [&](const ParticleStore& s) {
+    Vec3d sum = Vec3d::Zero();
+    for (std::size_t i = 0; i < s.size(); ++i) sum += double(s.mass[i]) * s.velocity[i].cast<double>();
+    return sum;
+  };
+  double scale = 0;
+  for (std::size_t i = 0; i < ps.size(); ++i) scale += double(ps.mass[i]) * ps.velocity[i].cast<double>().norm();
+  const Vec3d before = momentum(ps);
+  ParticleStore copy = ps;
+  DragScratch scratch;
+  const Real dt = Real(1e-3);
+  const int threads = omp_get_max_threads();
+  omp_set_num_threads(1);
+  applyInterphaseDrag(copy, w.fluidNeighbours, w.kernel, w.materials, w.params.waterDensity, w.params.waterViscosity,
+                      dt, scratch);
+  omp_set_num_threads(2);
+  applyInterphaseDrag(ps, w.fluidNeighbours, w.kernel, w.materials, w.params.waterDensity, w.params.waterViscosity,
+                      dt, scratch);
+  omp_set_num_threads(threads);
+  for (std::size_t i = 0; i < ps.size(); ++i) ASSERT_EQ(ps.velocity[i], copy.velocity[i]);
+  const Vec3d after = momentum(ps);
+  EXPECT_LT((after - before).norm(), 1e-6 * scale);
+  // It acted: some water was slowed against the sand.
+  double exchanged = 0;
+  for (std::size_t i = 0; i < ps.size(); ++i)
+    if (!w.materials[ps.material[i]].isSand && scratch.weightSum[i] > 0)
+      exchanged += double(scratch.momentumChange[i].norm());
+  RecordProperty("exchanged", std::to_string(exchanged / scale));
+  EXPECT_GT(exchanged, 1e-3 * scale);
 }

@@ -34,6 +34,12 @@ TEST(Stages, SceneSettingsAddTheirStages) {
                                                 "materials.sand.granularModel=\"druckerPrager\""}),
             "neighbours, darcy flow, absorption, sand emission, material laws, density, non-pressure forces, "
             "pressure, velocity, wall friction, stickiness, plastic stress, positions, emit and remove");
+  // The drag between water and sand comes after the velocity, before the sand's own stages.
+  EXPECT_EQ(stagesOf("scenes/fig1_bunny.json", {"simulation.viscositySolver=explicit", "simulation.xsph=0",
+                                                "simulation.interphaseDrag=\"darcyForchheimer\""}),
+            "neighbours, darcy flow, absorption, sand emission, material laws, density, non-pressure forces, "
+            "pressure, velocity, interphase drag, granular stress, wall friction, stickiness, rigid clusters, "
+            "positions, emit and remove");
 }
 
 // The list is the step: a world whose list is rebuilt steps the same bits,

@@ -53,6 +53,10 @@ const std::vector<KeySpec<SimulationSpec>>& simulationKeys() {
        "left in the sand inside the yield surface is under this"},
       {"granularIterations", "–", &S::granularIterations, 1, 10000, "[1, 10000]", {},
        "sand with `\"granularModel\": \"druckerPrager\"`: the stress solve's iteration cap per step"},
+      {"interphaseDrag", "–", &S::interphaseDrag, 0, 0, "", {"none", "darcyForchheimer"},
+       "momentum exchange between free water and sand: `\"darcyForchheimer\"`, the Darcy drag μ_w/K with "
+       "Ergun's inertial term, per pair of water and sand particles, so that water flowing over and into sand "
+       "carries it (docs/model.md, \"Drag between water and sand\"); `\"none\"`, LD09's coupling by pressure alone"},
       {"speedOfSound", "m/s", &S::speedOfSound, 0, 1e5, "[0, 1e5]", {}, "c. With 0, c = 10 · `expectedMaxSpeed`",
        "0 = auto"},
       {"expectedMaxSpeed", "m/s", &S::expectedMaxSpeed, 0, 1e4, "[0, 1e4]", {},

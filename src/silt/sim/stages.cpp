@@ -235,6 +235,18 @@ class VelocityStage final : public Stage {
   }
 };
 
+// Drag between free water and sand on v* (porous/drag.h), before the sand
+// stages, so that these see the momentum the water gave the skeleton.
+class InterphaseDragStage final : public Stage {
+ public:
+  const char* name() const override { return "interphase drag"; }
+  double StageTimes::*timeSlot() const override { return &StageTimes::porous; }
+  void run(World& world, Real dt) override {
+    applyInterphaseDrag(world.particles, world.fluidNeighbours, world.kernel, world.materials,
+                        world.params.waterDensity, world.params.waterViscosity, dt, world.drag);
+  }
+};
+
 // Sand on v* (docs/model.md): the rigid test and the frictional stress come
 // first, so that the wall's braking of a block's bottom layer does not read as
 // shear and break a sliding block apart.
@@ -353,6 +365,7 @@ StageList buildStages(const World& world, bool settling) {
   if (!world.viscositySolver->explicitTerm()) add(ImplicitViscosityStage{});
   add(PressureStage{});
   add(VelocityStage{});
+  if (world.hasSand && hasWater && world.interphaseDrag) add(InterphaseDragStage{});
   if (world.hasSand && world.plasticSand) {
     // The walls' friction first: the stress solve then spreads its impulse
     // over the sand that the stress holds together.

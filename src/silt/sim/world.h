@@ -21,6 +21,7 @@
 #include "silt/granular/rigid_clusters.h"
 #include "silt/porous/absorption.h"
 #include "silt/porous/darcy.h"
+#include "silt/porous/drag.h"
 #include "silt/porous/emission.h"
 #include "silt/scene/emitters.h"
 #include "silt/scene/scene.h"
@@ -100,6 +101,7 @@ struct World {
   PlasticStressSettings plasticSettings;  // simulation.granularTolerance, granularIterations
   PlasticStressReport plasticReport;      // the last step's
   bool hasStickyWalls = false;  // a boundary with stickiness > 0
+  bool interphaseDrag = false;  // simulation.interphaseDrag is "darcyForchheimer"
   MassLedger ledger;
 
   double time = 0;
@@ -122,6 +124,7 @@ struct World {
   std::vector<char> removeFlags;
   GranularScratch granular;
   PlasticStressScratch plastic;
+  DragScratch drag;
   ClusterScratch clusters;
   WallContacts wallContacts;  // rigid sand's wall friction, taken by its cluster
   PorousScratch porous;
