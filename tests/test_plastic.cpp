@@ -223,3 +223,28 @@ TEST(Validation, CriticalHeightHoldsAtHalfTheSpacing) {
   EXPECT_GT(columnTop(phi, c, 0.5 * Hc, 0.0025, 1.0, 0.0), 0.98);
   EXPECT_LT(columnTop(phi, c, 2 * Hc, 0.0025, 1.0, 0.8), 0.8);
 }
+
+// Where a water column soaks a dry bed (the first run: 12 cm of water on a
+// 1 cm bed, a moist castle beside it), the bed's grains are pushed, not thrown:
+// over the first 0.05 s the sand moves at under a tenth of the water's speed
+// and none leaves the domain. (With "granularAcceleration": "nesterov" the
+// stress solve diverged here, at its 50-iteration cap, and threw sand out at
+// 2-3.5 m/s by 0.05 s; LD09's sand moves at 0.02 m/s.)
+TEST(Validation, DruckerPragerBedUnderAWaterColumnIsPushedNotThrown) {
+  World w = test::loadWorld("scenes/first_run.json", {"materials.sand.granularModel=\"druckerPrager\""});
+  double sandFastest = 0, waterFastest = 0;
+  for (double t = 0.01; t < 0.05 + 1e-9; t += 0.01) {
+    advanceTo(w, t);
+    for (std::size_t i = 0; i < w.particles.size(); ++i) {
+      const double speed = w.particles.velocity[i].cast<double>().norm();
+      double& fastest = w.materials[w.particles.material[i]].isSand ? sandFastest : waterFastest;
+      fastest = std::max(fastest, speed);
+    }
+  }
+  RecordProperty("sandFastest", std::to_string(sandFastest));
+  RecordProperty("waterFastest", std::to_string(waterFastest));
+  for (std::size_t k = 0; k < w.materials.size(); ++k)
+    if (w.materials[k].isSand) EXPECT_EQ(w.ledger.removedCount[k], 0u);
+  EXPECT_GT(waterFastest, 0.5);  // the column is falling
+  EXPECT_LT(sandFastest, 0.1 * waterFastest);
+}

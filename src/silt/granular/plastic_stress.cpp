@@ -166,7 +166,7 @@ void solvePlasticStress(ParticleStore& particles, const NeighbourLists& neighbou
     if (report.residual <= settings.tolerance) break;
     momentumAge = report.residual > lastResidual ? 0 : momentumAge + 1;
     lastResidual = report.residual;
-    const Real theta = Real(momentumAge) / Real(momentumAge + 3);
+    const Real theta = settings.accelerate ? Real(momentumAge) / Real(momentumAge + 3) : Real(0);
 #pragma omp parallel for schedule(static)
     for (std::size_t i = 0; i < n; ++i) {
       scratch.extrapolated[i] = stress[i] + theta * (stress[i] - scratch.previousStress[i]);

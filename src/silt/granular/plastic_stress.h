@@ -43,6 +43,9 @@ struct PlasticStressSettings {
   // standing column, 0.5 and 0.3 oscillate without converging, 0.15 converges
   // (docs/model.md). It is a ratio, the same at any dx and dt.
   Real relaxation = Real(0.15);
+  // simulation.granularAcceleration: Nesterov's momentum on the iterations
+  // ("nesterov"), or plain projected Jacobi ("none").
+  bool accelerate = false;
 };
 
 struct PlasticStressReport {

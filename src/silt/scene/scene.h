@@ -109,6 +109,7 @@ struct SimulationSpec {
   int maxViscosityIterations = 100;          // implicit: iteration cap per step
   double granularTolerance = 0.01;  // druckerPrager: mean sqrt(J2(D)) of static sand, 1/s, at which the stress solve stops
   int granularIterations = 50;      // druckerPrager: iteration cap per step
+  std::string granularAcceleration = "none";  // druckerPrager: "none" (plain projected Jacobi) or "nesterov"
   std::string interphaseDrag = "none";  // "none" or "darcyForchheimer" (porous/drag.h)
   double speedOfSound = 0;   // 0: derived from expectedMaxSpeed
   double expectedMaxSpeed = 0;  // 0: estimated from the scene (sqrt(2 g H), emitter speeds)

@@ -53,6 +53,10 @@ const std::vector<KeySpec<SimulationSpec>>& simulationKeys() {
        "left in the sand inside the yield surface is under this"},
       {"granularIterations", "–", &S::granularIterations, 1, 10000, "[1, 10000]", {},
        "sand with `\"granularModel\": \"druckerPrager\"`: the stress solve's iteration cap per step"},
+      {"granularAcceleration", "–", &S::granularAcceleration, 0, 0, "", {"none", "nesterov"},
+       "sand with `\"granularModel\": \"druckerPrager\"`: `\"none\"` runs the stress solve's projected Jacobi "
+       "iterations plain; `\"nesterov\"` accelerates them (restarted when the residual grows), and diverged where "
+       "water soaks a dry bed (docs/model.md, \"Sand that fails by stress\")"},
       {"interphaseDrag", "–", &S::interphaseDrag, 0, 0, "", {"none", "darcyForchheimer"},
        "momentum exchange between free water and sand: `\"darcyForchheimer\"`, the Darcy drag μ_w/K with "
        "Ergun's inertial term, per pair of water and sand particles, so that water flowing over and into sand "

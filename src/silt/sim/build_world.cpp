@@ -187,6 +187,7 @@ World buildWorld(const Scene& sceneIn, bool settle) {
   }
   world.plasticSettings.tolerance = Real(scene.simulation.granularTolerance);
   world.plasticSettings.maxIterations = scene.simulation.granularIterations;
+  world.plasticSettings.accelerate = scene.simulation.granularAcceleration == "nesterov";
   world.interphaseDrag = scene.simulation.interphaseDrag == "darcyForchheimer";
 
   for (const auto& m : scene.materials) {
