@@ -243,8 +243,11 @@ TEST(Validation, DruckerPragerBedUnderAWaterColumnIsPushedNotThrown) {
   }
   RecordProperty("sandFastest", std::to_string(sandFastest));
   RecordProperty("waterFastest", std::to_string(waterFastest));
-  for (std::size_t k = 0; k < w.materials.size(); ++k)
-    if (w.materials[k].isSand) EXPECT_EQ(w.ledger.removedCount[k], 0u);
+  for (std::size_t k = 0; k < w.materials.size(); ++k) {
+    if (w.materials[k].isSand) {
+      EXPECT_EQ(w.ledger.removedCount[k], 0u);
+    }
+  }
   EXPECT_GT(waterFastest, 0.5);  // the column is falling
   EXPECT_LT(sandFastest, 0.1 * waterFastest);
 }

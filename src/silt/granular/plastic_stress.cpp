@@ -134,7 +134,7 @@ void solvePlasticStress(ParticleStore& particles, const NeighbourLists& neighbou
 
   std::vector<double>& partial = scratch.partialSums;
   report = {};
-  // Nesterov's acceleration of the projected iteration (Mazhar et al. 2015,
+  // With settings.accelerate, Nesterov's acceleration of the projected iteration (Mazhar et al. 2015,
   // APGD): the strain rate is evaluated at y_k = s_k + theta_k (s_k - s_k-1),
   // theta_k = k / (k + 3), restarted at 0 whenever the residual grows.
   // extrapolated holds y_k and stressTerm y_k L at the top of each iteration (y_0 = s_0).

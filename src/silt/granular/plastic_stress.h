@@ -10,8 +10,9 @@
 //   sqrt(J2(s)) <= sin(phi) p' + cos(phi) c                          (1)
 //
 // (Drucker-Prager matched to Mohr-Coulomb in plane strain for a plastic flow
-// without dilatancy, docs/model.md), by projected Jacobi iterations,
-// accelerated as Nesterov's method (Mazhar et al. 2015), on
+// without dilatancy, docs/model.md), by projected Jacobi iterations (with
+// "granularAcceleration": "nesterov", accelerated as Nesterov's method,
+// Mazhar et al. 2015), on
 //
 //   v = v* + (dt/rho_i) sum_j V_j (s_i L_i + s_j L_j) grad W_ij       (2)
 //   s_i <- proj_(1) (s_i + omega rho_i / (dt kappa_i) dev D_i(v))      (3)

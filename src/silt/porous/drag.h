@@ -17,8 +17,9 @@
 //
 // so a water particle inside sand feels (1) scaled by the sand's volume
 // fraction of its neighbourhood, sum_j V_j W_ij, and momentum is conserved
-// per pair. beta / rho_w is about 1e4 1/s for K = 1e-10 m^2, far above 1/dt,
-// so the water's side is integrated exactly for a fixed skeleton: it relaxes
+// per pair. beta / rho_w is 1e4 1/s for K = 1e-10 m^2, as large as 1/dt at
+// WCSPH's steps and ten times DFSPH's, so an explicit step would overshoot:
+// the water's side is integrated exactly for a fixed skeleton: it relaxes
 // to the sand's local velocity as exp(-gamma_i dt), gamma_i = sum_j V_j W_ij
 // beta_ij / rho_i. The momentum it loses goes to its sand neighbours in the
 // shares of (2), gathered by each sand particle, so the exchange is
