@@ -74,6 +74,7 @@ add_library(silt_core STATIC
   src/silt/granular/rigid_clusters.cpp
   src/silt/porous/darcy.cpp
   src/silt/porous/drag.cpp
+  src/silt/porous/pore_pressure.cpp
   src/silt/porous/absorption.cpp
   src/silt/porous/emission.cpp
   src/silt/scene/scene.cpp

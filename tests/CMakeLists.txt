@@ -20,6 +20,7 @@ add_executable(silt_tests
   test_granular.cpp
   test_plastic.cpp
   test_porous.cpp
+  test_pore_pressure.cpp
   test_checkpoint.cpp
   test_visual.cpp
 )

@@ -40,6 +40,12 @@ TEST(Stages, SceneSettingsAddTheirStages) {
             "neighbours, darcy flow, absorption, sand emission, material laws, density, non-pressure forces, "
             "pressure, velocity, interphase drag, granular stress, wall friction, stickiness, rigid clusters, "
             "positions, emit and remove");
+  // The pore pressure follows the pressure solve that it continues into the pores.
+  EXPECT_EQ(stagesOf("scenes/fig1_bunny.json", {"simulation.viscositySolver=explicit", "simulation.xsph=0",
+                                                "simulation.effectiveStress=\"terzaghi\""}),
+            "neighbours, darcy flow, absorption, sand emission, material laws, density, non-pressure forces, "
+            "pressure, pore pressure, velocity, granular stress, wall friction, stickiness, rigid clusters, "
+            "positions, emit and remove");
 }
 
 // The list is the step: a world whose list is rebuilt steps the same bits,

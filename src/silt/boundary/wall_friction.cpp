@@ -21,6 +21,8 @@ void applyWallFriction(ParticleStore& particles, const BoundaryParticles& bounda
     if (!mi.isSand || boundaryNeighbours.begin(i) == boundaryNeighbours.end(i)) continue;
     const Vec3 xi = particles.position[i];
     const Real rho = particles.density[i], rho0 = particleRestDensity(mi, particles.mass[i]);
+    const Real porePressure = particles.porePressure[i];
+    const Real effectivePressure = particles.pressure[i] - porePressure;
     Vec3 away = Vec3::Zero(), wallAcceleration = Vec3::Zero();
     Real frictionSum = 0, weightSum = 0, nearest2 = std::numeric_limits<Real>::max();
     for (std::uint32_t k = boundaryNeighbours.begin(i); k < boundaryNeighbours.end(i); ++k) {
@@ -30,8 +32,12 @@ void applyWallFriction(ParticleStore& particles, const BoundaryParticles& bounda
       nearest2 = std::min(nearest2, r2);
       const Vec3 gradW = kernel.gradient(xib, r);
       away -= boundary.volume[b] * gradW;
+      // The skeleton presses on the wall with the effective pressures p - p_w
+      // (Terzaghi; p_w = 0 unless "terzaghi"): the pore water's share pushes
+      // the wall without friction.
       wallAcceleration -= rho0 * boundary.volume[b] *
-                          (particles.pressure[i] / (rho * rho) + boundary.pressure[b] / (rho0 * rho0)) * gradW;
+                          (effectivePressure / (rho * rho) + (boundary.pressure[b] - porePressure) / (rho0 * rho0)) *
+                          gradW;
       const Real w = kernel.value(r);
       frictionSum += w * boundary.sandFriction[b];
       weightSum += w;

@@ -28,6 +28,7 @@ struct ParticleStore {
   std::vector<Real> frictionCoefficient;  // mu_f'(S)
   std::vector<Real> viscosity;            // kinematic viscosity, m^2/s (mud: mu'(S)/rho_0 added)
   std::vector<Mat3> granularStress;       // druckerPrager sand: the deviatoric stress it carries, Pa (tension positive)
+  std::vector<Real> porePressure;         // saturated sand: the pore water's pressure p_w, Pa (porous/pore_pressure.h)
 
   ParticleId nextId = 0;
 
@@ -40,6 +41,7 @@ struct ParticleStore {
     f(position); f(velocity); f(acceleration); f(mass);
     f(density); f(pressure); f(densityPressure); f(divergencePressure); f(material); f(id); f(rigid); f(cluster);
     f(storedWater); f(saturation); f(cohesion); f(frictionCoefficient); f(viscosity); f(granularStress);
+    f(porePressure);
   }
 
   // Appends one particle with a fresh stable id; derived columns start at zero.
@@ -62,6 +64,7 @@ struct ParticleStore {
     frictionCoefficient.push_back(0);
     viscosity.push_back(0);
     granularStress.push_back(Mat3::Zero());
+    porePressure.push_back(Real(0));
     return nextId++;
   }
 

@@ -58,7 +58,7 @@ void applyGranularFriction(ParticleStore& particles, const NeighbourLists& neigh
         i, v, x, m, rho, neighbours, kernel, isSand,
         [&](std::uint32_t j, const Vec3&, Real r, Real volume, const Vec3&) {
           const Real weight = volume * kernel.value(r);
-          pressureSum += weight * particles.pressure[j];
+          pressureSum += weight * (particles.pressure[j] - particles.porePressure[j]);
           volumeSum += weight;
         });
     const Mat3 strainRate = Real(0.5) * (velocityGradient + velocityGradient.transpose());
@@ -68,12 +68,13 @@ void applyGranularFriction(ParticleStore& particles, const NeighbourLists& neigh
     // exceeds the particle's own, and at least the weight of one grain on its
     // footprint, rho g dx, the normal stress under a grain resting on others;
     // the Tait pressure of the top layers is zero (docs/model.md, "Static sand").
-    const Real meanStress = std::max({particles.pressure[i], pressureSum / volumeSum, rho[i] * gravity * spacing});
+    const Real effectivePressure = particles.pressure[i] - particles.porePressure[i];  // Terzaghi; p_w = 0 unless "terzaghi"
+    const Real meanStress = std::max({effectivePressure, pressureSum / volumeSum, rho[i] * gravity * spacing});
     if (isRigid(strainRate, rho[i], meanStress, mu, c, spacing, dt)) {
       particles.rigid[i] = 1;
       scratch.stress[i] = scratch.rigidStress[i];  // within the yield surface: what a static particle carries
     } else {
-      scratch.stress[i] = frictionalStress(strainRate, particles.pressure[i], mu, c);
+      scratch.stress[i] = frictionalStress(strainRate, effectivePressure, mu, c);
     }
     // Kept as sigma / rho^2, the form the divergence of pass 2 uses per pair.
     const Real invRho2 = Real(1) / (rho[i] * rho[i]);

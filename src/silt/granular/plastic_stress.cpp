@@ -82,7 +82,7 @@ void solvePlasticStress(ParticleStore& particles, const NeighbourLists& neighbou
         i, v, x, m, rho, neighbours, kernel, isSand,
         [&](std::uint32_t j, const Vec3& xij, Real r, Real volume, const Vec3& gradW) {
           const Real weight = volume * kernel.value(r);
-          pressureSum += weight * particles.pressure[j];
+          pressureSum += weight * (particles.pressure[j] - particles.porePressure[j]);  // Terzaghi: p' = p - p_w
           weightSum += weight;
           moment -= volume * xij * gradW.transpose();  // sum V_j (x_j - x_i) grad W^T, ~ I inside the sand
           stiffness += volume * gradW * gradW.transpose();
@@ -98,7 +98,8 @@ void solvePlasticStress(ParticleStore& particles, const NeighbourLists& neighbou
     scratch.jacobiScale[i] = kappa > 0 ? settings.relaxation * rho[i] / (dt * kappa) : Real(0);
     // The saturation laws give mu = sqrt(3) tan(phi) and c in the sqrt(3) sigma_s
     // form (MaterialParams); (1) takes tan(phi) and the Mohr-Coulomb c.
-    const Real meanStress = weightSum > 0 ? pressureSum / weightSum : particles.pressure[i];
+    const Real meanStress =
+        weightSum > 0 ? pressureSum / weightSum : particles.pressure[i] - particles.porePressure[i];
     scratch.yieldStress[i] = druckerPragerYield(particles.frictionCoefficient[i] * invSqrt3,
                                                 particles.cohesion[i] * invSqrt3, meanStress);
     const Mat3 velocityGradient = rawGradient * correction;

@@ -25,8 +25,10 @@
 // static and carries whatever stress holds it. Neither the yield test nor
 // the converged stress contains dt, unlike LD09's sigma_r = rho dx^2 D / dt.
 //
-// The mean stress p is the pressure solver's, Shepard-interpolated over the
-// sand around i (the pressure of one particle is noisy); p' = max(p, 0).
+// The mean stress p is the pressure solver's less the pore water's (Terzaghi's
+// effective pressure; p_w = 0 unless "simulation.effectiveStress" is
+// "terzaghi"), Shepard-interpolated over the sand around i (the pressure of
+// one particle is noisy); p' = max(p, 0).
 #include <vector>
 
 #include "silt/core/kernel.h"

@@ -65,6 +65,7 @@ std::string encodeCheckpoint(const World& world, int frame) {
   header["divergenceIterations"] = world.divergenceIterations;
   header["viscosityIterations"] = world.viscosityIterations;
   header["granularIterations"] = world.granularIterations;
+  header["porePressureIterations"] = world.porePressureIterations;
   header["stepsBoundBy"] = world.stepsBoundBy;
   header["particles"] = world.particles.size();
   header["nextId"] = world.particles.nextId;
@@ -143,6 +144,7 @@ int readCheckpoint(const std::string& path, World& world) {
     world.divergenceIterations = header.value("divergenceIterations", std::uint64_t(0));
     world.viscosityIterations = header.value("viscosityIterations", std::uint64_t(0));
     world.granularIterations = header.value("granularIterations", std::uint64_t(0));
+    world.porePressureIterations = header.value("porePressureIterations", std::uint64_t(0));
     world.stepsBoundBy = header.value("stepsBoundBy", decltype(world.stepsBoundBy){});
     header.at("ledger").get_to(world.ledger);
     world.ledger.blockedCount.resize(world.ledger.emittedCount.size(), 0);  // absent before emitters could be blocked

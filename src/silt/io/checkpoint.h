@@ -14,7 +14,7 @@
 
 namespace silt {
 
-inline constexpr std::uint32_t kCheckpointFormat = 4;  // 2: the divergencePressure column; 3: densityPressure; 4: granularStress
+inline constexpr std::uint32_t kCheckpointFormat = 5;  // 2: the divergencePressure column; 3: densityPressure; 4: granularStress; 5: porePressure
 
 class CheckpointError : public std::runtime_error {
  public:

@@ -34,6 +34,7 @@ Frame collectFrame(const World& world, int index) {
   FrameAttribute saturation{"saturation", 1, FrameAttribute::Type::Float32, std::vector<float>(n), {}};
   FrameAttribute storedWater{"storedWater", 1, FrameAttribute::Type::Float32, std::vector<float>(n), {}};
   FrameAttribute cohesion{"cohesion", 1, FrameAttribute::Type::Float32, std::vector<float>(n), {}};
+  FrameAttribute porePressure{"porePressure", 1, FrameAttribute::Type::Float32, std::vector<float>(n), {}};
   for (std::size_t k = 0; k < n; ++k) {
     const std::size_t i = order[k];
     for (int a = 0; a < 3; ++a) {
@@ -49,10 +50,11 @@ Frame collectFrame(const World& world, int index) {
     saturation.floats[k] = float(ps.saturation[i]);
     storedWater.floats[k] = float(ps.storedWater[i]);
     cohesion.floats[k] = float(ps.cohesion[i] / std::sqrt(Real(3)));  // the Mohr-Coulomb c, Pa
+    porePressure.floats[k] = float(ps.porePressure[i]);
   }
   f.attributes = {std::move(velocity), std::move(id),    std::move(material), std::move(density),
                   std::move(pressure), std::move(rigid), std::move(cluster), std::move(saturation),
-                  std::move(storedWater), std::move(cohesion)};
+                  std::move(storedWater), std::move(cohesion), std::move(porePressure)};
   return f;
 }
 

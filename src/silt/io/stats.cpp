@@ -66,6 +66,11 @@ nlohmann::ordered_json frameStats(const World& world, int frame, double wallSeco
                           {{"iterations", world.plasticReport.iterations},
                            {"residual", world.plasticReport.residual},
                            {"yielding", world.plasticReport.yielding}}}};
+  j["porePressureSolver"] = {{"iterations", world.porePressureIterations},
+                             {"lastStep",
+                              {{"iterations", world.porePressureReport.iterations},
+                               {"residual", world.porePressureReport.residual},
+                               {"unknowns", world.porePressureReport.unknowns}}}};
   // Which limit chose each step (summed since the start), the last step's
   // limits in seconds (null where none applies) and its Darcy substeps.
   nlohmann::ordered_json boundBy = nlohmann::ordered_json::object(), limits = nlohmann::ordered_json::object();

@@ -61,6 +61,15 @@ const std::vector<KeySpec<SimulationSpec>>& simulationKeys() {
        "momentum exchange between free water and sand: `\"darcyForchheimer\"`, the Darcy drag μ_w/K with "
        "Ergun's inertial term, per pair of water and sand particles, so that water flowing over and into sand "
        "carries it (docs/model.md, \"Drag between water and sand\"); `\"none\"`, LD09's coupling by pressure alone"},
+      {"effectiveStress", "–", &S::effectiveStress, 0, 0, "", {"none", "terzaghi"},
+       "`\"terzaghi\"`: the sand's friction and yield read the effective pressure p − p_w, p_w the pressure of the "
+       "water in saturated pores, solved each step from Darcy's law (steady seepage: hydrostatic at rest), so "
+       "saturated and submerged sand is weaker than dry sand under the same load (docs/model.md, \"Effective "
+       "stress\"); `\"none\"`: the total pressure, as in LD09"},
+      {"porePressureTolerance", "–", &S::porePressureTolerance, 1e-10, 0.1, "[1e-10, 0.1]", {},
+       "`terzaghi`: the pore-pressure solve stops when its residual is under this share of its right side"},
+      {"porePressureIterations", "–", &S::porePressureIterations, 1, 10000, "[1, 10000]", {},
+       "`terzaghi`: the pore-pressure solve's iteration cap per step"},
       {"speedOfSound", "m/s", &S::speedOfSound, 0, 1e5, "[0, 1e5]", {}, "c. With 0, c = 10 · `expectedMaxSpeed`",
        "0 = auto"},
       {"expectedMaxSpeed", "m/s", &S::expectedMaxSpeed, 0, 1e4, "[0, 1e4]", {},

@@ -189,6 +189,9 @@ World buildWorld(const Scene& sceneIn, bool settle) {
   world.plasticSettings.maxIterations = scene.simulation.granularIterations;
   world.plasticSettings.accelerate = scene.simulation.granularAcceleration == "nesterov";
   world.interphaseDrag = scene.simulation.interphaseDrag == "darcyForchheimer";
+  world.effectiveStress = scene.simulation.effectiveStress == "terzaghi";
+  world.porePressureSettings.tolerance = Real(scene.simulation.porePressureTolerance);
+  world.porePressureSettings.maxIterations = scene.simulation.porePressureIterations;
 
   for (const auto& m : scene.materials) {
     MaterialParams mp;
@@ -202,6 +205,7 @@ World buildWorld(const Scene& sceneIn, bool settle) {
     if (mp.isSand) {
       mp.law = SaturationLaw{Real(std::sqrt(3.0) * m.cohesionDry), Real(std::sqrt(3.0) * m.cohesionWet),
                              Real(m.idealSaturation), Real(m.mudViscosity)};
+      mp.law.liquefies = !world.effectiveStress;  // Terzaghi's p_w weakens saturated sand in its place
       mp.porosity = Real(m.porosity);
       mp.permeability = Real(m.permeability);
       mp.capillaryPressure = Real(m.capillaryPressure);

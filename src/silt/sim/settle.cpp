@@ -32,7 +32,7 @@ std::uint64_t settle(World& world, double duration) {
   world.steps = 0;
   world.particleSteps = 0;
   world.lastTimeStep = 0;
-  world.densityIterations = world.divergenceIterations = world.viscosityIterations = world.granularIterations = 0;
+  world.densityIterations = world.divergenceIterations = world.viscosityIterations = world.granularIterations = world.porePressureIterations = 0;
   world.stepsBoundBy = {};
   world.lastLimits = TimeStepLimits{};
   world.lastPorousSubsteps = 0;

@@ -221,6 +221,22 @@ class PressureStage final : public Stage {
   }
 };
 
+// The pore water's pressure in saturated sand (porous/pore_pressure.h), after
+// the pressure solve whose free-water pressure it continues into the pores,
+// before the sand's stages, which read p - p_w.
+class PorePressureStage final : public Stage {
+ public:
+  const char* name() const override { return "pore pressure"; }
+  double StageTimes::*timeSlot() const override { return &StageTimes::porous; }
+  void run(World& world, Real) override {
+    const SimulationParams& p = world.params;
+    solvePorePressure(world.particles, world.fluidNeighbours, world.boundary, world.boundaryNeighbours, world.kernel,
+                      world.materials, {p.waterDensity, p.gravity, p.bulkVolume, p.smoothingLength, p.spacing},
+                      world.porePressureSettings, world.porePressure, world.porePressureReport);
+    world.porePressureIterations += std::uint64_t(world.porePressureReport.iterations);
+  }
+};
+
 // Symplectic Euler, first half: the predicted velocity v* = v + dt a, which
 // the sand stages then correct.
 class VelocityStage final : public Stage {
@@ -364,6 +380,7 @@ StageList buildStages(const World& world, bool settling) {
   add(NonPressureForceStage{});
   if (!world.viscositySolver->explicitTerm()) add(ImplicitViscosityStage{});
   add(PressureStage{});
+  if (world.hasSand && world.effectiveStress) add(PorePressureStage{});
   add(VelocityStage{});
   if (world.hasSand && hasWater && world.interphaseDrag) add(InterphaseDragStage{});
   if (world.hasSand && world.plasticSand) {

@@ -23,6 +23,7 @@
 #include "silt/porous/darcy.h"
 #include "silt/porous/drag.h"
 #include "silt/porous/emission.h"
+#include "silt/porous/pore_pressure.h"
 #include "silt/scene/emitters.h"
 #include "silt/scene/scene.h"
 #include "silt/sim/stage.h"
@@ -102,6 +103,9 @@ struct World {
   PlasticStressReport plasticReport;      // the last step's
   bool hasStickyWalls = false;  // a boundary with stickiness > 0
   bool interphaseDrag = false;  // simulation.interphaseDrag is "darcyForchheimer"
+  bool effectiveStress = false;  // simulation.effectiveStress is "terzaghi"
+  PorePressureSettings porePressureSettings;  // simulation.porePressureTolerance, porePressureIterations
+  PorePressureReport porePressureReport;      // the last step's
   MassLedger ledger;
 
   double time = 0;
@@ -111,6 +115,7 @@ struct World {
   std::uint64_t densityIterations = 0, divergenceIterations = 0;  // pressure-solver iterations, summed over steps
   std::uint64_t viscosityIterations = 0;  // implicit viscosity iterations, summed over steps
   std::uint64_t granularIterations = 0;   // druckerPrager stress-solve iterations, summed over steps
+  std::uint64_t porePressureIterations = 0;  // terzaghi pore-pressure iterations, summed over steps
   std::array<std::uint64_t, std::size_t(StepLimit::Count)> stepsBoundBy{};  // steps per binding limit, summed
   TimeStepLimits lastLimits;  // the last step's
   int lastPorousSubsteps = 0;   // the last step's Darcy substeps
@@ -125,6 +130,7 @@ struct World {
   GranularScratch granular;
   PlasticStressScratch plastic;
   DragScratch drag;
+  PorePressureScratch porePressure;
   ClusterScratch clusters;
   WallContacts wallContacts;  // rigid sand's wall friction, taken by its cluster
   PorousScratch porous;

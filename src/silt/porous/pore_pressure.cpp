@@ -1,0 +1,198 @@
+#include "silt/porous/pore_pressure.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "silt/core/ordered_sum.h"
+
+namespace silt {
+
+void solvePorePressure(ParticleStore& particles, const NeighbourLists& neighbours, const BoundaryParticles& boundary,
+                       const NeighbourLists& boundaryNeighbours, const CubicSplineKernel& kernel,
+                       const std::vector<MaterialParams>& materials, const PorePressureParams& params,
+                       const PorePressureSettings& settings, PorePressureScratch& scratch,
+                       PorePressureReport& report) {
+  const std::size_t n = particles.size();
+  report = {};
+  scratch.unknown.resize(n);
+  scratch.waterPressure.resize(n);
+  scratch.diagonal.resize(n);
+  scratch.rightSide.resize(n);
+  scratch.solution.resize(n);
+  scratch.residual.resize(n);
+  scratch.direction.resize(n);
+  scratch.product.resize(n);
+  scratch.pairWeight.resize(neighbours.index.size());
+  const Vec3* x = particles.position.data();
+  const MaterialIndex* mat = particles.material.data();
+  const Real* saturation = particles.saturation.data();
+  Real* porePressure = particles.porePressure.data();
+  const Real volume = params.bulkVolume;
+  const Real epsilon = Real(0.01) * params.smoothingLength * params.smoothingLength;
+
+  // Which particles are unknowns: saturated sand whose kernel is filled by
+  // sand, water or walls. Every other particle's p_w is known (water's is its
+  // own pressure, read below; the rest hold 0).
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
+    char inside = 0;
+    Real surfacePressure = 0;
+    if (materials[mat[i]].isSand && saturation[i] >= kSaturatedPores) {
+      Real fill = 0;
+      Vec3 outward = Vec3::Zero();  // -sum V grad W: towards where the kernel is empty
+      bool touchesWater = false;
+      auto visit = [&](const Vec3& xij, Real v) {
+        const Real r = xij.norm();
+        fill += v * kernel.value(r);
+        outward -= v * kernel.gradient(xij, r);
+      };
+      for (std::uint32_t k = neighbours.begin(i); k < neighbours.end(i); ++k) {
+        const std::uint32_t j = neighbours.index[k];
+        visit(x[i] - x[j], volume);
+        touchesWater = touchesWater || !materials[mat[j]].isSand;
+      }
+      for (std::uint32_t k = boundaryNeighbours.begin(i); k < boundaryNeighbours.end(i); ++k) {
+        const std::uint32_t b = boundaryNeighbours.index[k];
+        visit(x[i] - boundary.position[b], boundary.volume[b]);
+      }
+      // Pores open to free water take its pressure through the solve, even
+      // across the gap that SPH leaves between two phases.
+      inside = fill >= kFreeSurfaceFill || touchesWater;
+      // A surface particle's pores are full up to its outer face, half a
+      // spacing out: p_w there is 0, so at its centre the water above it
+      // weighs rho_w (-g . n) dx/2 (0 on a vertical face, a seepage face).
+      const Real norm = outward.norm();
+      if (!inside && norm > 0)
+        surfacePressure = std::max(Real(0), -params.waterDensity * params.gravity.dot(outward / norm) *
+                                                 Real(0.5) * params.spacing);
+    }
+    scratch.unknown[i] = inside;
+    if (!inside) porePressure[i] = surfacePressure;
+  }
+
+  // The free water's pressure as the pores see it: the head p - rho_w g . x,
+  // Shepard-averaged over the water around each water particle that touches
+  // sand. The layer of water on a bed alternates in pressure with the next
+  // (by 5 % of the hydrostatic pressure in a resting WCSPH tank over a bed);
+  // the average is the head of the water body.
+#pragma omp parallel for schedule(dynamic, 256)
+  for (std::size_t i = 0; i < n; ++i) {
+    scratch.waterPressure[i] = 0;
+    if (materials[mat[i]].isSand) continue;
+    bool touchesSand = false;
+    double head = 0, weightSum = 0;
+    for (std::uint32_t k = neighbours.begin(i); k < neighbours.end(i); ++k) {
+      const std::uint32_t j = neighbours.index[k];
+      if (materials[mat[j]].isSand) {
+        touchesSand = true;
+        continue;
+      }
+      const double weight = kernel.value((x[i] - x[j]).norm());
+      head += weight * double(std::max(Real(0), particles.pressure[j]) - params.waterDensity * params.gravity.dot(x[j]));
+      weightSum += weight;
+    }
+    if (touchesSand && weightSum > 0)
+      scratch.waterPressure[i] = Real(head / weightSum + double(params.waterDensity * params.gravity.dot(x[i])));
+  }
+
+  // (2): the pair weights, the diagonal, the right side with the known
+  // neighbours moved over, and the warm start (last step's p_w).
+  const Real rhoW = params.waterDensity;
+#pragma omp parallel for schedule(dynamic, 256)
+  for (std::size_t i = 0; i < n; ++i) {
+    scratch.solution[i] = 0;
+    scratch.diagonal[i] = 1;  // known particles: the identity, so that the preconditioner is defined
+    scratch.rightSide[i] = 0;
+    if (!scratch.unknown[i]) {
+      for (std::uint32_t k = neighbours.begin(i); k < neighbours.end(i); ++k) scratch.pairWeight[k] = 0;
+      continue;
+    }
+    const MaterialParams& mi = materials[mat[i]];
+    double diagonal = 0, rightSide = 0;
+    for (std::uint32_t k = neighbours.begin(i); k < neighbours.end(i); ++k) {
+      const std::uint32_t j = neighbours.index[k];
+      if (j == i) {
+        scratch.pairWeight[k] = 0;
+        continue;
+      }
+      const MaterialParams& mj = materials[mat[j]];
+      const Vec3 xij = x[i] - x[j];
+      const Real r2 = xij.squaredNorm();
+      const Real permeability =
+          mj.isSand ? 2 * mi.permeability * mj.permeability / (mi.permeability + mj.permeability) : mi.permeability;
+      // The same float expression from either side of an unknown pair, so the matrix is symmetric.
+      const Real w = -2 * permeability * volume * xij.dot(kernel.gradient(xij, std::sqrt(r2))) / (r2 + epsilon);
+      scratch.pairWeight[k] = w;
+      diagonal += w;
+      rightSide += double(w) * double(rhoW * params.gravity.dot(xij));
+      // Known neighbours: free water at its own pressure; sand at what the pass above set.
+      if (!scratch.unknown[j])
+        rightSide += double(w) * double(mj.isSand ? porePressure[j] : scratch.waterPressure[j]);
+    }
+    scratch.diagonal[i] = diagonal > 0 ? diagonal : 1;
+    scratch.rightSide[i] = rightSide;
+    scratch.solution[i] = porePressure[i];
+  }
+
+  // A u over the unknowns (known particles' rows and columns are dropped).
+  auto multiply = [&](const std::vector<double>& u, std::vector<double>& out) {
+#pragma omp parallel for schedule(dynamic, 256)
+    for (std::size_t i = 0; i < n; ++i) {
+      if (!scratch.unknown[i]) {
+        out[i] = 0;
+        continue;
+      }
+      double sum = scratch.diagonal[i] * u[i];
+      for (std::uint32_t k = neighbours.begin(i); k < neighbours.end(i); ++k) {
+        const std::uint32_t j = neighbours.index[k];
+        if (scratch.unknown[j]) sum -= double(scratch.pairWeight[k]) * u[j];
+      }
+      out[i] = sum;
+    }
+  };
+  auto dot = [&](const std::vector<double>& a, const std::vector<double>& b) {
+    return orderedSum(n, scratch.partial, [&](std::size_t i) { return a[i] * b[i]; });
+  };
+  report.unknowns = std::size_t(orderedSum(n, scratch.partial, [&](std::size_t i) { return double(scratch.unknown[i]); }));
+  if (report.unknowns == 0) return;
+
+  // Jacobi-preconditioned conjugate gradients; r = b - A u, z = r / diag.
+  multiply(scratch.solution, scratch.product);
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
+    scratch.residual[i] = scratch.unknown[i] ? scratch.rightSide[i] - scratch.product[i] : 0;
+    scratch.direction[i] = scratch.residual[i] / scratch.diagonal[i];
+  }
+  const double rightNorm = std::sqrt(dot(scratch.rightSide, scratch.rightSide));
+  double norm = std::sqrt(dot(scratch.residual, scratch.residual));
+  auto preconditionedDot = [&]() {
+    return orderedSum(n, scratch.partial,
+                      [&](std::size_t i) { return scratch.residual[i] * scratch.residual[i] / scratch.diagonal[i]; });
+  };
+  double rz = preconditionedDot();
+  while (norm > double(settings.tolerance) * rightNorm && report.iterations < settings.maxIterations) {
+    multiply(scratch.direction, scratch.product);
+    const double curvature = dot(scratch.direction, scratch.product);
+    if (!(curvature > 0)) break;  // converged to round-off (or a region with no known neighbour)
+    const double alpha = rz / curvature;
+#pragma omp parallel for schedule(static)
+    for (std::size_t i = 0; i < n; ++i) {
+      scratch.solution[i] += alpha * scratch.direction[i];
+      scratch.residual[i] -= alpha * scratch.product[i];
+    }
+    ++report.iterations;
+    norm = std::sqrt(dot(scratch.residual, scratch.residual));
+    const double rzNext = preconditionedDot();
+    const double beta = rzNext / rz;
+    rz = rzNext;
+#pragma omp parallel for schedule(static)
+    for (std::size_t i = 0; i < n; ++i)
+      scratch.direction[i] = scratch.residual[i] / scratch.diagonal[i] + beta * scratch.direction[i];
+  }
+  report.residual = rightNorm > 0 ? norm / rightNorm : 0;
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i)
+    if (scratch.unknown[i]) porePressure[i] = std::max(Real(0), Real(scratch.solution[i]));
+}
+
+}  // namespace silt
