@@ -61,6 +61,20 @@ TEST(Determinism, SoakingSandIsIdenticalWithOneAndTwoThreads) {
   EXPECT_TRUE(run(1) == run(2));
 }
 
+// And the pore-pressure solve (ordered sums, warm starts carried by the
+// particles through the reorders) under water.
+TEST(Determinism, PorePressureIsIdenticalWithOneAndTwoThreads) {
+  auto run = [](int threads) {
+    omp_set_num_threads(threads);
+    World w = test::loadWorld("tests/data/submerged_bed.json", {"simulation.reorderEvery=3"});
+    advanceTo(w, 0.05);
+    omp_set_num_threads(omp_get_num_procs());
+    EXPECT_GT(w.porePressureIterations, 0u);
+    return encodeCheckpoint(w, 1);
+  };
+  EXPECT_TRUE(run(1) == run(2));
+}
+
 // Every shipped scene, coarsened (Δx = 8 mm) and run for 0.1 s, leaves the
 // same whole state (every particle column, counters, emitters, ledger: the
 // checkpoint bytes) with 1 and with 2 threads.
