@@ -30,41 +30,66 @@ void solvePorePressure(ParticleStore& particles, const NeighbourLists& neighbour
   const Real volume = params.bulkVolume;
   const Real epsilon = Real(0.01) * params.smoothingLength * params.smoothingLength;
 
-  // Which particles are unknowns: saturated sand whose kernel is filled by
-  // sand, water or walls. Every other particle's p_w is known (water's is its
-  // own pressure, read below; the rest hold 0).
-#pragma omp parallel for schedule(static)
+  // One pass over each saturated particle's pairs: the pair weights of (2),
+  // the diagonal and the gravity source, and whether the particle is an
+  // unknown (its kernel filled by sand, water or walls) or a free-surface
+  // particle, whose p_w is known. Water and unsaturated sand are known too.
+  const Real rhoW = params.waterDensity;
+#pragma omp parallel for schedule(dynamic, 256)
   for (std::size_t i = 0; i < n; ++i) {
     char inside = 0;
     Real surfacePressure = 0;
-    if (materials[mat[i]].isSand && saturation[i] >= kSaturatedPores) {
+    scratch.diagonal[i] = 1;  // known particles: the identity, so that the preconditioner is defined
+    scratch.rightSide[i] = 0;
+    const MaterialParams& mi = materials[mat[i]];
+    if (mi.isSand && saturation[i] >= kSaturatedPores) {
       Real fill = 0;
       Vec3 outward = Vec3::Zero();  // -sum V grad W: towards where the kernel is empty
       bool touchesWater = false;
-      auto visit = [&](const Vec3& xij, Real v) {
-        const Real r = xij.norm();
-        fill += v * kernel.value(r);
-        outward -= v * kernel.gradient(xij, r);
-      };
+      double diagonal = 0, gravitySource = 0;
       for (std::uint32_t k = neighbours.begin(i); k < neighbours.end(i); ++k) {
         const std::uint32_t j = neighbours.index[k];
-        visit(x[i] - x[j], volume);
-        touchesWater = touchesWater || !materials[mat[j]].isSand;
+        const MaterialParams& mj = materials[mat[j]];
+        const Vec3 xij = x[i] - x[j];
+        const Real r2 = xij.squaredNorm(), r = std::sqrt(r2);
+        const Vec3 gradW = kernel.gradient(xij, r);
+        fill += volume * kernel.value(r);
+        outward -= volume * gradW;
+        touchesWater = touchesWater || !mj.isSand;
+        if (j == i) {
+          scratch.pairWeight[k] = 0;
+          continue;
+        }
+        const Real permeability =
+            mj.isSand ? 2 * mi.permeability * mj.permeability / (mi.permeability + mj.permeability) : mi.permeability;
+        // The same float expression from either side of an unknown pair, so the matrix is symmetric.
+        const Real w = -2 * permeability * volume * xij.dot(gradW) / (r2 + epsilon);
+        scratch.pairWeight[k] = w;
+        diagonal += w;
+        gravitySource += double(w) * double(rhoW * params.gravity.dot(xij));
       }
       for (std::uint32_t k = boundaryNeighbours.begin(i); k < boundaryNeighbours.end(i); ++k) {
         const std::uint32_t b = boundaryNeighbours.index[k];
-        visit(x[i] - boundary.position[b], boundary.volume[b]);
+        const Vec3 xib = x[i] - boundary.position[b];
+        const Real r = xib.norm();
+        fill += boundary.volume[b] * kernel.value(r);
+        outward -= boundary.volume[b] * kernel.gradient(xib, r);
       }
       // Pores open to free water take its pressure through the solve, even
       // across the gap that SPH leaves between two phases.
       inside = fill >= kFreeSurfaceFill || touchesWater;
-      // A surface particle's pores are full up to its outer face, half a
-      // spacing out: p_w there is 0, so at its centre the water above it
-      // weighs rho_w (-g . n) dx/2 (0 on a vertical face, a seepage face).
-      const Real norm = outward.norm();
-      if (!inside && norm > 0)
-        surfacePressure = std::max(Real(0), -params.waterDensity * params.gravity.dot(outward / norm) *
-                                                 Real(0.5) * params.spacing);
+      if (inside) {
+        scratch.diagonal[i] = diagonal > 0 ? diagonal : 1;
+        scratch.rightSide[i] = gravitySource;
+      } else {
+        // A surface particle's pores are full up to its outer face, half a
+        // spacing out: p_w there is 0, so at its centre the water above it
+        // weighs rho_w (-g . n) dx/2 (0 on a vertical face, a seepage face).
+        const Real norm = outward.norm();
+        if (norm > 0)
+          surfacePressure =
+              std::max(Real(0), -rhoW * params.gravity.dot(outward / norm) * Real(0.5) * params.spacing);
+      }
     }
     scratch.unknown[i] = inside;
     if (!inside) porePressure[i] = surfacePressure;
@@ -88,49 +113,28 @@ void solvePorePressure(ParticleStore& particles, const NeighbourLists& neighbour
         continue;
       }
       const double weight = kernel.value((x[i] - x[j]).norm());
-      head += weight * double(std::max(Real(0), particles.pressure[j]) - params.waterDensity * params.gravity.dot(x[j]));
+      head += weight * double(std::max(Real(0), particles.pressure[j]) - rhoW * params.gravity.dot(x[j]));
       weightSum += weight;
     }
     if (touchesSand && weightSum > 0)
-      scratch.waterPressure[i] = Real(head / weightSum + double(params.waterDensity * params.gravity.dot(x[i])));
+      scratch.waterPressure[i] = Real(head / weightSum + double(rhoW * params.gravity.dot(x[i])));
   }
 
-  // (2): the pair weights, the diagonal, the right side with the known
-  // neighbours moved over, and the warm start (last step's p_w).
-  const Real rhoW = params.waterDensity;
+  // The known neighbours moved to the right side of (2), from the weights
+  // above, and the warm start (last step's p_w).
 #pragma omp parallel for schedule(dynamic, 256)
   for (std::size_t i = 0; i < n; ++i) {
     scratch.solution[i] = 0;
-    scratch.diagonal[i] = 1;  // known particles: the identity, so that the preconditioner is defined
-    scratch.rightSide[i] = 0;
-    if (!scratch.unknown[i]) {
-      for (std::uint32_t k = neighbours.begin(i); k < neighbours.end(i); ++k) scratch.pairWeight[k] = 0;
-      continue;
-    }
-    const MaterialParams& mi = materials[mat[i]];
-    double diagonal = 0, rightSide = 0;
+    if (!scratch.unknown[i]) continue;
+    double known = 0;
     for (std::uint32_t k = neighbours.begin(i); k < neighbours.end(i); ++k) {
       const std::uint32_t j = neighbours.index[k];
-      if (j == i) {
-        scratch.pairWeight[k] = 0;
-        continue;
-      }
-      const MaterialParams& mj = materials[mat[j]];
-      const Vec3 xij = x[i] - x[j];
-      const Real r2 = xij.squaredNorm();
-      const Real permeability =
-          mj.isSand ? 2 * mi.permeability * mj.permeability / (mi.permeability + mj.permeability) : mi.permeability;
-      // The same float expression from either side of an unknown pair, so the matrix is symmetric.
-      const Real w = -2 * permeability * volume * xij.dot(kernel.gradient(xij, std::sqrt(r2))) / (r2 + epsilon);
-      scratch.pairWeight[k] = w;
-      diagonal += w;
-      rightSide += double(w) * double(rhoW * params.gravity.dot(xij));
-      // Known neighbours: free water at its own pressure; sand at what the pass above set.
-      if (!scratch.unknown[j])
-        rightSide += double(w) * double(mj.isSand ? porePressure[j] : scratch.waterPressure[j]);
+      // Free water at its averaged head; sand at what the first pass set.
+      if (!scratch.unknown[j] && j != i)
+        known += double(scratch.pairWeight[k]) *
+                 double(materials[mat[j]].isSand ? porePressure[j] : scratch.waterPressure[j]);
     }
-    scratch.diagonal[i] = diagonal > 0 ? diagonal : 1;
-    scratch.rightSide[i] = rightSide;
+    scratch.rightSide[i] += known;
     scratch.solution[i] = porePressure[i];
   }
 

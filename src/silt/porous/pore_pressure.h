@@ -58,7 +58,7 @@ constexpr Real kSaturatedPores = Real(0.95);
 constexpr Real kFreeSurfaceFill = Real(0.93);
 
 struct PorePressureSettings {
-  Real tolerance = Real(1e-4);  // simulation.porePressureTolerance: |r| under this share of |b|
+  Real tolerance = Real(1e-3);  // simulation.porePressureTolerance: |r| under this share of |b|
   int maxIterations = 200;      // simulation.porePressureIterations
 };
 

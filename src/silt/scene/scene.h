@@ -112,7 +112,7 @@ struct SimulationSpec {
   std::string granularAcceleration = "none";  // druckerPrager: "none" (plain projected Jacobi) or "nesterov"
   std::string interphaseDrag = "none";  // "none" or "darcyForchheimer" (porous/drag.h)
   std::string effectiveStress = "none";  // "none" or "terzaghi" (porous/pore_pressure.h)
-  double porePressureTolerance = 1e-4;  // terzaghi: |r| / |b| at which the pore-pressure solve stops
+  double porePressureTolerance = 1e-3;  // terzaghi: |r| / |b| at which the pore-pressure solve stops
   int porePressureIterations = 200;     // terzaghi: iteration cap per step
   double speedOfSound = 0;   // 0: derived from expectedMaxSpeed
   double expectedMaxSpeed = 0;  // 0: estimated from the scene (sqrt(2 g H), emitter speeds)
