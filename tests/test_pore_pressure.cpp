@@ -6,6 +6,7 @@
 #include <cmath>
 #include <map>
 
+#include "silt/io/frame_reader.h"
 #include "silt/sim/step.h"
 #include "test_support.h"
 
@@ -108,4 +109,29 @@ TEST(Validation, SaturatedColumnSlumpsLowerThanTheDryOne) {
   // The top of one run moves by 1-3 % with rounding (docs/model.md); the
   // pore pressure halves the friction's normal stress.
   EXPECT_LT(saturated, 0.9 * dry);
+}
+
+// From the scene file through `silt run` to the frames a user opens: the PLY
+// carries porePressure, hydrostatic in the bed, and stats.jsonl the solve.
+TEST(PorePressure, RunWritesItToTheFramesAndStats) {
+  const auto dir = test::freshDir("pore_pressure_run");
+  const test::CommandResult r = test::runSilt("run " + test::sourcePath("tests/data/saturated_bed.json") +
+                                              " --end 0.1 --threads 2 --no-preview -o " + dir.string());
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  const Frame f = readPlyFrame((dir / "particles_000002.ply").string());
+  const std::vector<float> pw = frameColumn(f, "porePressure");
+  ASSERT_EQ(pw.size(), f.count);
+  double top = 0;
+  for (std::size_t k = 0; k < f.count; ++k) top = std::max(top, double(f.position[3 * k + 1]));
+  top += 0.0025;  // half the spacing
+  double sum = 0, hydrostatic = 0;
+  for (std::size_t k = 0; k < f.count; ++k) {
+    const double y = f.position[3 * k + 1];
+    if (y > 0.01) continue;  // the two bottom layers
+    sum += pw[k];
+    hydrostatic += 1000 * 9.81 * (top - y);
+  }
+  EXPECT_NEAR(sum / hydrostatic, 1, 0.05);
+  const std::string stats = test::readBytes(dir / "stats.jsonl");
+  EXPECT_NE(stats.find("\"porePressureSolver\""), std::string::npos);
 }
