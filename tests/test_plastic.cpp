@@ -169,12 +169,7 @@ double columnTop(double frictionAngle, double cohesion, double height, double dx
        "bodies.0.box.max=[0.05," + std::to_string(height) + "," + slice + "]", "bodies.0.saturation=0.2",
        "boundaries.0.box.max=[0.4," + std::to_string(height + 0.02) + "," + slice + "]",
        "domain.max=[0.42," + std::to_string(height + 0.04) + ",0.04]"});
-  auto top = [&] {
-    double y = 0;
-    for (std::size_t i = 0; i < w.particles.size(); ++i)
-      if (w.particles.position[i][0] < 0.025) y = std::max(y, double(w.particles.position[i][1]));
-    return y;
-  };
+  auto top = [&] { return test::columnTop(w); };
   const double first = top();
   double t = 0;
   while (t < endTime - 1e-9) {

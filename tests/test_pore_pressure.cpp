@@ -92,15 +92,9 @@ TEST(Validation, SaturatedColumnSlumpsLowerThanTheDryOne) {
   auto finalTop = [](std::vector<std::string> overrides) {
     overrides.push_back("materials.sand.granularModel=\"druckerPrager\"");
     World w = test::loadWorld("scenes/sand_column.json", overrides);
-    auto top = [&] {
-      double y = 0;
-      for (std::size_t i = 0; i < w.particles.size(); ++i)
-        if (w.particles.position[i][0] < 0.025) y = std::max(y, double(w.particles.position[i][1]));
-      return y;
-    };
-    const double first = top();
+    const double first = test::columnTop(w);
     advanceTo(w, 0.6);
-    return top() / first;
+    return test::columnTop(w) / first;
   };
   const double dry = finalTop({});
   const double saturated = finalTop({"bodies.0.saturation=1", "simulation.effectiveStress=\"terzaghi\""});

@@ -1,6 +1,7 @@
 #pragma once
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -37,6 +38,15 @@ inline World loadWorld(const std::string& scene, const std::vector<std::string>&
   std::vector<std::string> all = environmentOverrides();
   all.insert(all.end(), overrides.begin(), overrides.end());
   return buildWorld(loadScene(sourcePath(scene), all));
+}
+
+// A column's top against the end wall at x = 0: the highest particle within
+// half a column length (xMax) of the wall, so that the runout is not counted.
+inline double columnTop(const World& w, double xMax = 0.025) {
+  double y = 0;
+  for (std::size_t i = 0; i < w.particles.size(); ++i)
+    if (w.particles.position[i][0] < xMax) y = std::max(y, double(w.particles.position[i][1]));
+  return y;
 }
 
 inline std::string readBytes(const std::filesystem::path& path) {
