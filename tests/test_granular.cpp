@@ -42,6 +42,20 @@ TEST(GranularFriction, RigidTestThreshold) {
   EXPECT_FALSE(isRigid(Mat3::Zero(), rho, 0, mu, 0, dx, dt));  // no confinement, no cohesion: never rigid
 }
 
+// The rigid test's floor is one grain's weight on its footprint: rho g dx dry,
+// and under Terzaghi, where the pore pressure carries the pore water's weight,
+// the submerged weight (rho - rho_w) g dx. A larger pressure, the particle's or
+// the interpolated one, wins.
+TEST(GranularFriction, MeanStressFloorIsTheGrainsWeightAndItsSubmergedWeightUnderTerzaghi) {
+  const Real rhoSaturated = 2000, rhoWater = 1000, g = Real(9.81), dx = Real(0.005);
+  EXPECT_FLOAT_EQ(rigidTestMeanStress(0, 0, rhoSaturated, 0, g, dx), rhoSaturated * g * dx);  // 98.1 Pa
+  EXPECT_FLOAT_EQ(rigidTestMeanStress(0, 0, rhoSaturated, rhoWater, g, dx), (rhoSaturated - rhoWater) * g * dx);
+  EXPECT_FLOAT_EQ(rigidTestMeanStress(-50, 10, rhoSaturated, rhoWater, g, dx), (rhoSaturated - rhoWater) * g * dx);
+  EXPECT_FLOAT_EQ(rigidTestMeanStress(300, 10, rhoSaturated, rhoWater, g, dx), 300);
+  EXPECT_FLOAT_EQ(rigidTestMeanStress(10, 400, rhoSaturated, rhoWater, g, dx), 400);
+  EXPECT_FLOAT_EQ(rigidTestMeanStress(0, 0, 900, rhoWater, g, dx), 0);  // lighter than water: no floor
+}
+
 // The projection keeps a cluster's linear and angular momentum and leaves a rigid motion.
 TEST(RigidClusters, ProjectionConservesMomentumAndIsRigid) {
   ParticleStore ps;

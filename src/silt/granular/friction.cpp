@@ -29,9 +29,15 @@ bool isRigid(const Mat3& strainRate, Real density, Real pressure, Real frictionC
   return std::sqrt(Real(3)) * shearStress(rigidStress) < frictionCoefficient * pressure + cohesion;  // LD09 eq. 5
 }
 
+Real rigidTestMeanStress(Real ownPressure, Real interpolatedPressure, Real density, Real buoyancyDensity,
+                         Real gravity, Real spacing) {
+  const Real grainWeight = std::max(Real(0), density - buoyancyDensity) * gravity * spacing;
+  return std::max({ownPressure, interpolatedPressure, grainWeight});
+}
+
 void applyGranularFriction(ParticleStore& particles, const NeighbourLists& neighbours, const CubicSplineKernel& kernel,
                            const std::vector<MaterialParams>& materials, Real spacing, Real gravity, Real dt,
-                           GranularScratch& scratch) {
+                           const GrainBuoyancy& buoyancy, GranularScratch& scratch) {
   const std::size_t n = particles.size();
   scratch.stress.resize(n);
   scratch.rigidStress.resize(n);
@@ -66,10 +72,12 @@ void applyGranularFriction(ParticleStore& particles, const NeighbourLists& neigh
     const Real mu = particles.frictionCoefficient[i], c = particles.cohesion[i];  // from S (porous/saturation_laws.h)
     // The yield test's mean stress: the interpolated pressure field where it
     // exceeds the particle's own, and at least the weight of one grain on its
-    // footprint, rho g dx, the normal stress under a grain resting on others;
-    // the Tait pressure of the top layers is zero (docs/model.md, "Static sand").
+    // footprint, the normal stress under a grain resting on others; the Tait
+    // pressure of the top layers is zero (docs/model.md, "Static sand").
     const Real effectivePressure = particles.pressure[i] - particles.porePressure[i];  // Terzaghi; p_w = 0 unless "terzaghi"
-    const Real meanStress = std::max({effectivePressure, pressureSum / volumeSum, rho[i] * gravity * spacing});
+    const Real buoyancyDensity = particles.saturation[i] >= buoyancy.saturation ? buoyancy.waterDensity : Real(0);
+    const Real meanStress =
+        rigidTestMeanStress(effectivePressure, pressureSum / volumeSum, rho[i], buoyancyDensity, gravity, spacing);
     if (isRigid(strainRate, rho[i], meanStress, mu, c, spacing, dt)) {
       particles.rigid[i] = 1;
       scratch.stress[i] = scratch.rigidStress[i];  // within the yield surface: what a static particle carries

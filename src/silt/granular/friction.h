@@ -44,8 +44,26 @@ struct GranularScratch {
 //   were loaded and a settled pile's surface crept; g is |gravity|;
 // - a rigid neighbour j enters the sum with sigma_r,j (a stress within the
 //   yield surface), not zero, so flowing sand feels the static sand it rests on.
+//
+// buoyancy: with Terzaghi's effective stress (simulation.effectiveStress), the
+// floor is the grain's weight under water where the pore-pressure solve fills
+// its pores (see rigidTestMeanStress); the default leaves it at rho_i g dx.
+struct GrainBuoyancy {
+  Real waterDensity = 0;        // rho_w under "terzaghi", else 0
+  Real saturation = Real(1e30);  // the saturation from which the pore pressure is solved
+};
 void applyGranularFriction(ParticleStore& particles, const NeighbourLists& neighbours, const CubicSplineKernel& kernel,
                            const std::vector<MaterialParams>& materials, Real spacing, Real gravity, Real dt,
-                           GranularScratch& scratch);
+                           const GrainBuoyancy& buoyancy, GranularScratch& scratch);
+
+// The rigid test's mean stress (docs/model.md, "Static sand"): the larger of
+// the particle's own effective pressure, the Shepard-interpolated effective
+// pressure around it, and the weight of one grain on its footprint,
+// (rho - rho_b) g dx. rho_b is the water's density for a grain whose pores
+// the pore-pressure solve fills, since p_w then carries the pore water's
+// weight (the grain's submerged unit weight, (rho_s - rho_w)(1 - phi) g, is
+// rho_sat - rho_w), and 0 otherwise.
+Real rigidTestMeanStress(Real ownPressure, Real interpolatedPressure, Real density, Real buoyancyDensity,
+                         Real gravity, Real spacing);
 
 }  // namespace silt

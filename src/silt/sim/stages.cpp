@@ -14,6 +14,7 @@
 #include "silt/core/neighbour_grid.h"
 #include "silt/fluid/non_pressure_forces.h"
 #include "silt/fluid/xsph.h"
+#include "silt/porous/pore_pressure.h"
 #include "silt/sim/domain.h"
 #include "silt/sim/step.h"
 #include "silt/sim/world.h"
@@ -271,8 +272,10 @@ class GranularStressStage final : public Stage {
   const char* name() const override { return "granular stress"; }
   double StageTimes::*timeSlot() const override { return &StageTimes::granular; }
   void run(World& world, Real dt) override {
+    GrainBuoyancy buoyancy;
+    if (world.effectiveStress) buoyancy = {world.params.waterDensity, kSaturatedPores};  // where p_w is solved
     applyGranularFriction(world.particles, world.fluidNeighbours, world.kernel, world.materials,
-                          world.params.spacing, world.params.gravity.norm(), dt, world.granular);
+                          world.params.spacing, world.params.gravity.norm(), dt, buoyancy, world.granular);
   }
 };
 
