@@ -129,3 +129,65 @@ TEST(PorePressure, RunWritesItToTheFramesAndStats) {
   const std::string stats = test::readBytes(dir / "stats.jsonl");
   EXPECT_NE(stats.find("\"porePressureSolver\""), std::string::npos);
 }
+
+// A draining floor (`"drainFaces": "bottom"`, tests/data/permeameter.json: a
+// saturated bed 6 cm deep under a 6 cm pond): the water leaves through the
+// floor and is booked, so free + stored + drained water stays what the scene
+// started with, to rounding; the floor's pore pressure is that of its face,
+// p_w = 0 there: the lowest layer, Δx/2 above it, holds far less than the
+// 1150 Pa the same layer holds on a closed floor (docs/model.md, "Effective
+// stress", where the flux through the bed is measured against Darcy's law).
+TEST(PorePressure, ADrainingFloorDrainsTheBedAndBooksTheWater) {
+  World w = test::loadWorld("tests/data/permeameter.json");
+  auto water = [&] {
+    double sum = w.ledger.drainedWater;
+    for (std::size_t i = 0; i < w.particles.size(); ++i)
+      sum += w.materials[w.particles.material[i]].isSand ? w.particles.storedWater[i] : double(w.particles.mass[i]);
+    return sum;
+  };
+  const double start = water();
+  advanceTo(w, 0.1);
+  EXPECT_NEAR(water(), start, 1e-9 * start);
+  // Darcy's law gives 1.96 mm/s through the bed: 0.59 g per 0.1 s over its 3e-3 m².
+  EXPECT_GT(w.ledger.drainedWater, 0.25e-3);
+  double bottom = 0;
+  int count = 0;
+  for (std::size_t i = 0; i < w.particles.size(); ++i)
+    if (w.materials[w.particles.material[i]].isSand && w.particles.position[i][1] < w.params.spacing) {
+      bottom += w.particles.porePressure[i];
+      ++count;
+    }
+  ASSERT_GT(count, 0);
+  const double rhoG = w.params.waterDensity * w.params.gravity.norm();
+  EXPECT_LT(bottom / count, 0.1 * rhoG * 0.1175);  // a tenth of the closed floor's hydrostatic p_w
+}
+
+// Darcy's permeameter (issue gate: within 10 %): water driven through a
+// saturated layer of length L by a head difference flows at
+// q = (K rho_w g / mu_w) dh / L. In tests/data/permeameter.json the bed
+// (L = 6 cm) lies on a draining floor under a pond of depth d, so
+// dh = L + d; d is read from the free water's mass (it falls by 1 mm over the
+// window). The flux is the drained water over 0.2-0.6 s, after the start.
+TEST(Validation, PermeameterFlowsAtDarcysRate) {
+  World w = test::loadWorld("tests/data/permeameter.json");
+  const double area = 0.1 * 0.03, length = 0.06;
+  const int sand = 1, water = 0;
+  ASSERT_TRUE(w.materials[sand].isSand);
+  const double rhoW = w.params.waterDensity, g = w.params.gravity.norm();
+  const double conductivity = w.materials[sand].permeability * rhoW * g / w.params.waterViscosity;  // m/s
+  auto freeWater = [&] {
+    double sum = 0;
+    for (std::size_t i = 0; i < w.particles.size(); ++i)
+      if (w.particles.material[i] == water) sum += w.particles.mass[i];
+    return sum;
+  };
+  advanceTo(w, 0.2);
+  const double drained0 = w.ledger.drainedWater, free0 = freeWater();
+  advanceTo(w, 0.6);
+  const double flux = (w.ledger.drainedWater - drained0) / (rhoW * area * 0.4);
+  const double depth = 0.5 * (free0 + freeWater()) / (rhoW * area);
+  const double darcy = conductivity * (length + depth) / length;
+  RecordProperty("flux_over_darcy", std::to_string(flux / darcy));
+  std::printf("permeameter: q = %.4g m/s, Darcy %.4g m/s (pond %.4f m), ratio %.3f\n", flux, darcy, depth, flux / darcy);
+  EXPECT_NEAR(flux / darcy, 1, 0.10);
+}

@@ -14,10 +14,30 @@ struct BoundaryParticles {
   std::vector<Real> friction;  // sigma_b of the boundary each sample belongs to
   std::vector<Real> sandFriction;  // Coulomb coefficient against sand
   std::vector<Real> stickiness;    // peak stickiness pull on damp sand, m/s^2 (0: not sticky)
+  std::vector<char> drain;         // 1: drains the sand's pore water at p_w = 0 (a boundary's drainFaces)
+  // Per sample, the point of its draining face: the face is at p = 0, and the
+  // water in the filter behind it at that face's head, so the sample holds
+  // p_b = rho_w g . (x_b - drainPoint_b).
+  std::vector<Vec3> drainPoint;
   std::vector<Real> pressure;  // extrapolated from the fluid each step (Adami et al. 2012)
   UniformGrid grid;
 
   std::size_t size() const { return position.size(); }
+  bool drains(std::size_t b) const { return b < drain.size() && drain[b]; }
+  // A draining face holds the head of its face. Sample b takes the value that
+  // a field linear along the face's normal has there, extrapolated from x
+  // through the face (Morris et al. 1997's wall extrapolation): the pair's
+  // difference from x to b is beta (value at x - value at the face), with
+  // beta = 1 + min(3, d_b / d_x), d the distances from the face. Without it a
+  // sample dx from the lowest particle, but only dx/2 behind the face, held
+  // the face's value and read as a resistance.
+  Real drainFactor(std::size_t b, const Vec3& x) const {
+    const Vec3 inward = drainPoint[b] - position[b];
+    const Real behind = inward.norm();
+    if (!(behind > 0)) return 1;
+    const Real above = (x - drainPoint[b]).dot(inward) / behind;
+    return above > behind / 3 ? 1 + behind / above : Real(4);
+  }
 };
 
 // Builds the grid and computes the volumes not given (0) from the boundary

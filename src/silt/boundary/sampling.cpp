@@ -27,7 +27,8 @@ int divisions(double length, double spacing) { return std::max(1, int(std::ceil(
 
 VolumeSamples sampleBoxContainer(const Vec3d& lo, const Vec3d& hi, double spacing,
                                  const std::vector<std::string>& openFaces,
-                                 const std::vector<std::string>& slipFaces) {
+                                 const std::vector<std::string>& slipFaces,
+                                 const std::vector<std::string>& drainFaces) {
   constexpr int kLayers = 2;  // h_s = 2 dx: a particle at dx/2 from a face reaches 1.5 dx past it
   auto named = [](const std::vector<std::string>& faces, int axis, int side) {
     const std::string name = std::string(side ? "+" : "-") + char('x' + axis);
@@ -66,6 +67,15 @@ VolumeSamples sampleBoxContainer(const Vec3d& lo, const Vec3d& hi, double spacin
         out.points.emplace_back(centre[0][i], centre[1][j], centre[2][k]);
         out.volumes.push_back(width[0][i] * width[1][j] * width[2][k]);
         out.slip.push_back(slip ? 1 : 0);
+        bool drain = false;
+        Vec3d face(centre[0][i], centre[1][j], centre[2][k]);
+        for (int a = 0; a < 3; ++a)
+          if (r[a] != 0 && named(drainFaces, a, r[a] > 0)) {
+            drain = true;
+            face[a] = r[a] > 0 ? hi[a] : lo[a];
+          }
+        out.drain.push_back(drain ? 1 : 0);
+        out.drainPoint.push_back(face);
       }
   return out;
 }

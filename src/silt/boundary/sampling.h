@@ -12,7 +12,9 @@ namespace silt {
 struct VolumeSamples {
   std::vector<Vec3d> points;
   std::vector<double> volumes;
-  std::vector<char> slip;  // 1: a sample of a frictionless face (empty: none)
+  std::vector<char> slip;   // 1: a sample of a frictionless face (empty: none)
+  std::vector<char> drain;  // 1: a sample beyond a draining face (empty: none)
+  std::vector<Vec3d> drainPoint;  // per sample: the nearest point of the draining face(s) it lies beyond
 };
 
 // A box container's walls as the continuation of the fluid lattice: two
@@ -20,10 +22,13 @@ struct VolumeSamples {
 // each with its exact cell volume. Fluid at rest against them sees the same
 // density as in its interior (docs/model.md, "Boundaries"). A sample is
 // marked slip when every face it lies beyond is in slipFaces (so the floor's
-// edge under a slip side wall keeps its friction).
+// edge under a slip side wall keeps its friction), and drain when any face it
+// lies beyond is in drainFaces (so the whole floor of a box drains, corners
+// included).
 VolumeSamples sampleBoxContainer(const Vec3d& lo, const Vec3d& hi, double spacing,
                                  const std::vector<std::string>& openFaces,
-                                 const std::vector<std::string>& slipFaces = {});
+                                 const std::vector<std::string>& slipFaces = {},
+                                 const std::vector<std::string>& drainFaces = {});
 
 // The faces of an axis-aligned box, except those named in openFaces
 // ("-x", "+x", "-y", "+y", "-z", "+z").

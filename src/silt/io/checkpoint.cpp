@@ -51,7 +51,7 @@ struct Reader {
 // With defaults, so that a checkpoint written before a field existed still loads.
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(MassLedger, emittedCount, removedCount, emittedMass, removedMass,
                                                 initialMass, initialStoredWater, absorbedCount, sandEmittedCount,
-                                                sandMergedCount, sandEmittedMass, blockedCount)
+                                                sandMergedCount, sandEmittedMass, blockedCount, drainedWater)
 
 std::string encodeCheckpoint(const World& world, int frame) {
   nlohmann::json header;

@@ -102,7 +102,7 @@ nlohmann::ordered_json frameStats(const World& world, int frame, double wallSeco
   j["water"] = {{"free", freeWater}, {"stored", stored}, {"total", freeWater + stored},
                 {"absorbedParticles", world.ledger.absorbedCount},
                 {"emittedParticles", world.ledger.sandEmittedCount}, {"toppedUpParticles", world.ledger.sandMergedCount},
-                {"emittedMass", world.ledger.sandEmittedMass}};
+                {"emittedMass", world.ledger.sandEmittedMass}, {"drained", world.ledger.drainedWater}};
   j["meanSandSaturation"] = sandCount ? sandSaturation / double(sandCount) : 0.0;
   return j;
 }

@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "silt/porous/pore_pressure.h"
+
 namespace silt {
 
 std::size_t absorbWater(ParticleStore& particles, const NeighbourLists& neighbours, const CubicSplineKernel& kernel,
@@ -24,12 +26,16 @@ std::size_t absorbWater(ParticleStore& particles, const NeighbourLists& neighbou
     const MaterialParams& m = materials[mat[i]];
     return std::max(0.0, double(params.waterDensity) * m.porosity * params.bulkVolume - particles.storedWater[i]);
   };
-  // R_ai = k_abs dt max(0, 1 - S_i) (W_ai / W(0)) m_a, the same from either side.
+  // R_ai = k_abs dt max(0, 1 - S_i) (W_ai / W(0)) m_a, the same from either side;
+  // k_abs dt = 1 for saturated sand with refillSaturated (absorption.h), then
+  // the pores' room caps it.
   auto request = [&](std::size_t a, std::size_t i) -> double {
     const MaterialParams& m = materials[mat[i]];
-    const double unsaturated = std::max(0.0, 1.0 - double(particles.saturation[i]));
-    return double(m.absorptionRate) * dt * unsaturated * kernel.value((x[a] - x[i]).norm()) / w0 *
-           double(particles.mass[a]);
+    const double s = double(particles.saturation[i]);
+    const double unsaturated = std::max(0.0, 1.0 - s);
+    const double rateTimesStep =
+        params.refillSaturated && s >= double(kSaturatedPores) ? 1.0 : double(m.absorptionRate) * dt;
+    return rateTimesStep * unsaturated * kernel.value((x[a] - x[i]).norm()) / w0 * double(particles.mass[a]);
   };
   auto isSand = [&](std::uint32_t j) { return materials[mat[j]].isSand; };
   // Only particles at the water-sand interface take part; the neighbour lists

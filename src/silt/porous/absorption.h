@@ -27,6 +27,12 @@ struct AbsorptionParams {
   Real waterDensity;
   Real bulkVolume;
   Real minimumMass;        // water particles lighter than this are deleted, their rest given to the sand
+  // With the effective stress ("terzaghi"): sand whose pores carry pressure
+  // (S >= kSaturatedPores) and that touches free water is refilled to S = 1
+  // within the step (k_abs dt taken as 1): its pores are open to the pond and
+  // at its head, as the pore-pressure solve has them, so they stay full
+  // whatever the Darcy flow takes from them.
+  bool refillSaturated = false;
 };
 
 // Writes the absorbed water into storedWater (and mass, velocity) of sand,

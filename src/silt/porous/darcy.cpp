@@ -3,6 +3,8 @@
 #include <cmath>
 #include <limits>
 
+#include "silt/core/ordered_sum.h"
+
 namespace silt {
 namespace {
 // Below this saturation a particle counts as dry: it neither gives nor, with
@@ -68,25 +70,30 @@ void computeConductance(std::size_t i, const ParticleStore& particles, const Nei
 }
 }  // namespace
 
-void diffuseStoredWater(ParticleStore& particles, const NeighbourLists& neighbours, const CubicSplineKernel& kernel,
-                        const std::vector<MaterialParams>& materials, const DarcyParams& params, Real dt,
-                        PorousScratch& scratch) {
+double diffuseStoredWater(ParticleStore& particles, const NeighbourLists& neighbours, const BoundaryParticles& boundary,
+                          const NeighbourLists& boundaryNeighbours, const CubicSplineKernel& kernel,
+                          const std::vector<MaterialParams>& materials, const DarcyParams& params, Real dt,
+                          PorousScratch& scratch) {
   const std::size_t n = particles.size();
   scratch.potential.resize(n);
   scratch.limiter.resize(n);
   scratch.change.resize(n);
   scratch.active.resize(n);
+  scratch.drainFlux.assign(n, 0);
+  scratch.drained.assign(n, 0);
   scratch.conductance.resize(neighbours.index.size());
   if (scratch.conductanceReady.size() != n) scratch.conductanceReady.assign(n, 0);
   const Vec3* x = particles.position.data();
   const MaterialIndex* mat = particles.material.data();
-  // Hydraulic potential (docs/model.md): p(S) = k_p S + k_o max(0, S - 1), gravity folded in.
+  const Real epsilon = Real(0.01) * params.smoothingLength * params.smoothingLength;
+  // Hydraulic potential (docs/model.md): p(S) = k_p S + k_o max(0, S - 1), the pore
+  // pressure where it is solved (0 elsewhere), gravity folded in.
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < n; ++i) {
     const MaterialParams& m = materials[mat[i]];
     const Real s = particles.saturation[i];
-    scratch.potential[i] = m.isSand ? m.capillaryPressure * s + m.oversaturationPressure * std::max(Real(0), s - 1) -
-                                          params.waterDensity * params.gravity.dot(x[i])
+    scratch.potential[i] = m.isSand ? m.capillaryPressure * s + m.oversaturationPressure * std::max(Real(0), s - 1) +
+                                          particles.porePressure[i] - params.waterDensity * params.gravity.dot(x[i])
                                     : 0;
   }
   // Q_ij, the same expression from either side with the sign flipped.
@@ -130,6 +137,26 @@ void diffuseStoredWater(ParticleStore& particles, const NeighbourLists& neighbou
       scratch.pairFlux[k] = q;
       out += std::max(Real(0), q);
     }
+    // Outflow into draining faces, p = 0 behind them (outflow only: a drain gives no water).
+    const MaterialParams& mi = materials[mat[i]];
+    Real drain = 0;
+    for (std::uint32_t k = boundaryNeighbours.begin(i); k < boundaryNeighbours.end(i); ++k) {
+      const std::uint32_t b = boundaryNeighbours.index[k];
+      if (!boundary.drains(b)) continue;
+      const Vec3 xib = x[i] - boundary.position[b];
+      const Real r2 = xib.squaredNorm();
+      const Real xDotGrad = xib.dot(kernel.gradient(xib, std::sqrt(r2)));
+      const Real conductance = -params.waterDensity * 2 * mi.permeability / params.waterViscosity *
+                               params.bulkVolume * boundary.volume[b] * xDotGrad / (r2 + epsilon);
+      // The face is at p = 0 in full pores; the sample extrapolates through it (boundary_particles.h).
+      const Real dPhi = boundary.drainFactor(b, x[i]) *
+                        (scratch.potential[i] -
+                         (mi.capillaryPressure - params.waterDensity * params.gravity.dot(boundary.drainPoint[b])));
+      const Real relative = std::min(Real(1), std::max(Real(0), particles.saturation[i]));
+      drain += std::max(Real(0), conductance * relative * dPhi);
+    }
+    scratch.drainFlux[i] = drain;
+    out += drain;
     const double available = particles.storedWater[i];
     scratch.limiter[i] = double(out) * dt > available ? Real(available / (double(out) * dt)) : Real(1);
   }
@@ -145,7 +172,8 @@ void diffuseStoredWater(ParticleStore& particles, const NeighbourLists& neighbou
       const Real q = scratch.pairFlux[k];
       if (q != 0) net += double(q > 0 ? scratch.limiter[i] * q : scratch.limiter[neighbours.index[k]] * q);
     }
-    scratch.change[i] = -double(dt) * net;
+    scratch.drained[i] = double(dt) * double(scratch.limiter[i] * scratch.drainFlux[i]);
+    scratch.change[i] = -double(dt) * net - scratch.drained[i];
   }
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < n; ++i) {
@@ -154,6 +182,7 @@ void diffuseStoredWater(ParticleStore& particles, const NeighbourLists& neighbou
     particles.mass[i] += Real(stored - particles.storedWater[i]);  // the particle's mass includes its water
     particles.storedWater[i] = stored;
   }
+  return orderedSum(n, scratch.partial, [&](std::size_t i) { return scratch.drained[i]; });
 }
 
 Real porousTimeStepLimit(const std::vector<MaterialParams>& materials, const DarcyParams& params) {

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <vector>
 
+#include "silt/boundary/boundary_particles.h"
 #include "silt/core/kernel.h"
 #include "silt/core/material.h"
 #include "silt/core/neighbour_grid.h"
@@ -13,7 +14,7 @@
 namespace silt {
 
 struct PorousScratch {
-  std::vector<Real> potential;   // Phi_i = k_p S_i + k_o max(0, S_i - 1) - rho_w g . x_i
+  std::vector<Real> potential;   // Phi_i = k_p S_i + k_o max(0, S_i - 1) + p_w,i - rho_w g . x_i
   std::vector<Real> limiter;     // alpha_i = min(1, m_f / (dt Out_i))
   std::vector<double> change;  // double, so that the antisymmetric exchange sums to zero to rounding
   std::vector<Real> pairFlux;  // Q_ij per neighbour-list slot, computed once per exchange
@@ -24,6 +25,9 @@ struct PorousScratch {
   std::vector<Real> conductance;
   std::vector<char> conductanceReady;
   std::vector<char> active;    // 1: sand with water in it or beside it (only these exchange)
+  std::vector<Real> drainFlux;  // kg/s from each sand particle into the draining faces near it
+  std::vector<double> drained;  // kg drained per particle in this call, summed in order
+  std::vector<double> partial;
 };
 
 struct DarcyParams {
@@ -38,11 +42,17 @@ struct DarcyParams {
 void startDarcyStep(std::size_t particleCount, PorousScratch& scratch);
 
 // Pair flux (kg/s, i -> j): Q_ij = -rho_w (2 Kbar k_r,up / mu_w)(Phi_i - Phi_j) V_i V_j
-// (x_ij . grad W)/(r^2 + 0.01 h^2), Kbar the harmonic mean, k_r,up = min(1, S_donor),
-// Updates storedWater, saturation and mass of sand particles over dt.
-void diffuseStoredWater(ParticleStore& particles, const NeighbourLists& neighbours, const CubicSplineKernel& kernel,
-                        const std::vector<MaterialParams>& materials, const DarcyParams& params, Real dt,
-                        PorousScratch& scratch);
+// (x_ij . grad W)/(r^2 + 0.01 h^2), Kbar the harmonic mean, k_r,up = min(1, S_donor).
+// p_w (particles.porePressure) is 0 unless the effective stress solves it.
+// A draining wall sample b (boundary.drains) takes the same flux with V_b,
+// K_i and Phi_b = k_p,i - rho_w g . x_b (water at p = 0 in full pores), as
+// outflow only. Updates storedWater, saturation and mass of sand particles
+// over dt, and returns the kg that left through the drains (summed in a fixed
+// order).
+double diffuseStoredWater(ParticleStore& particles, const NeighbourLists& neighbours, const BoundaryParticles& boundary,
+                          const NeighbourLists& boundaryNeighbours, const CubicSplineKernel& kernel,
+                          const std::vector<MaterialParams>& materials, const DarcyParams& params, Real dt,
+                          PorousScratch& scratch);
 
 // Saturation S = m_f / (rho_w phi V); also recomputes the per-particle
 // material columns (cohesion, friction coefficient, viscosity) from S.

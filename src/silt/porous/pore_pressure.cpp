@@ -15,6 +15,7 @@ void solvePorePressure(ParticleStore& particles, const NeighbourLists& neighbour
   const std::size_t n = particles.size();
   report = {};
   scratch.unknown.resize(n);
+  scratch.headFromWater.resize(n);
   scratch.waterPressure.resize(n);
   scratch.diagonal.resize(n);
   scratch.rightSide.resize(n);
@@ -38,12 +39,13 @@ void solvePorePressure(ParticleStore& particles, const NeighbourLists& neighbour
 #pragma omp parallel for schedule(dynamic, 256)
   for (std::size_t i = 0; i < n; ++i) {
     char inside = 0;
+    bool headFromWater = false;
     Real surfacePressure = 0;
     scratch.diagonal[i] = 1;  // known particles: the identity, so that the preconditioner is defined
     scratch.rightSide[i] = 0;
     const MaterialParams& mi = materials[mat[i]];
     if (mi.isSand && saturation[i] >= kSaturatedPores) {
-      Real fill = 0;
+      Real fill = 0, sandFill = 0;  // of everything, and of sand and walls
       Vec3 outward = Vec3::Zero();  // -sum V grad W: towards where the kernel is empty
       bool touchesWater = false;
       double diagonal = 0, gravitySource = 0;
@@ -54,6 +56,7 @@ void solvePorePressure(ParticleStore& particles, const NeighbourLists& neighbour
         const Real r2 = xij.squaredNorm(), r = std::sqrt(r2);
         const Vec3 gradW = kernel.gradient(xij, r);
         fill += volume * kernel.value(r);
+        if (mj.isSand) sandFill += volume * kernel.value(r);
         outward -= volume * gradW;
         touchesWater = touchesWater || !mj.isSand;
         if (j == i) {
@@ -72,12 +75,31 @@ void solvePorePressure(ParticleStore& particles, const NeighbourLists& neighbour
         const std::uint32_t b = boundaryNeighbours.index[k];
         const Vec3 xib = x[i] - boundary.position[b];
         const Real r = xib.norm();
+        const Vec3 gradW = kernel.gradient(xib, r);
         fill += boundary.volume[b] * kernel.value(r);
-        outward -= boundary.volume[b] * kernel.gradient(xib, r);
+        sandFill += boundary.volume[b] * kernel.value(r);
+        outward -= boundary.volume[b] * gradW;
+        if (boundary.drains(b)) {
+          // A draining face holds p_w = 0 (the air behind its filter), and its
+          // sample the head of that face: a known neighbour of (2), with the
+          // sand's own permeability.
+          // The pair term w (H_i - H_b) = w beta (H_i - H_face), H = p - rho_w g . x
+          // the head and H_face = -rho_w g . x_face (boundary_particles.h).
+          const Real w = -2 * mi.permeability * boundary.volume[b] * xib.dot(gradW) / (r * r + epsilon) *
+                         boundary.drainFactor(b, x[i]);
+          diagonal += w;
+          gravitySource += double(w) * double(rhoW * params.gravity.dot(x[i] - boundary.drainPoint[b]));
+        }
       }
       // Pores open to free water take its pressure through the solve, even
       // across the gap that SPH leaves between two phases.
-      inside = fill >= kFreeSurfaceFill || touchesWater;
+      // The sand's own surface under free water takes the water's head (set
+      // below, once the heads are known): the pond reaches its pores, across
+      // the gap of about 0.4 dx that SPH leaves between the phases, which as
+      // a pair weight read as a resistance (a permeameter's bed lost 8 % of its
+      // head at its top, docs/model.md "Effective stress").
+      headFromWater = touchesWater && sandFill < kFreeSurfaceFill;
+      inside = !headFromWater && (fill >= kFreeSurfaceFill || touchesWater);
       if (inside) {
         scratch.diagonal[i] = diagonal > 0 ? diagonal : 1;
         scratch.rightSide[i] = gravitySource;
@@ -92,6 +114,7 @@ void solvePorePressure(ParticleStore& particles, const NeighbourLists& neighbour
       }
     }
     scratch.unknown[i] = inside;
+    scratch.headFromWater[i] = headFromWater;
     if (!inside) porePressure[i] = surfacePressure;
   }
 
@@ -118,6 +141,23 @@ void solvePorePressure(ParticleStore& particles, const NeighbourLists& neighbour
     }
     if (touchesSand && weightSum > 0)
       scratch.waterPressure[i] = Real(head / weightSum + double(rhoW * params.gravity.dot(x[i])));
+  }
+
+  // Surface sand under free water: the Shepard mean of the heads of the water
+  // around it, as a pressure at its own centre.
+#pragma omp parallel for schedule(dynamic, 256)
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!scratch.headFromWater[i]) continue;
+    double head = 0, weightSum = 0;
+    for (std::uint32_t k = neighbours.begin(i); k < neighbours.end(i); ++k) {
+      const std::uint32_t j = neighbours.index[k];
+      if (materials[mat[j]].isSand) continue;
+      const double weight = kernel.value((x[i] - x[j]).norm());
+      head += weight * double(scratch.waterPressure[j] - rhoW * params.gravity.dot(x[j]));
+      weightSum += weight;
+    }
+    if (weightSum > 0)
+      porePressure[i] = std::max(Real(0), Real(head / weightSum + double(rhoW * params.gravity.dot(x[i]))));
   }
 
   // The known neighbours moved to the right side of (2), from the weights

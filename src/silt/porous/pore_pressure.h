@@ -19,7 +19,8 @@
 // with the head of the free water where the sand touches it (p_w = p_f,
 // averaged over the water near the interface), the
 // air's p_w = 0 where it touches unsaturated sand or nothing (a free surface),
-// and no flow through walls. At rest this is the hydrostatic pressure below
+// p_w = 0 at a draining face (a boundary's drainFaces, its samples known
+// neighbours of (2)), and no flow through other walls. At rest this is the hydrostatic pressure below
 // the water surface, whether the bed is submerged or holds its own water
 // table, and with a head difference it is the steady seepage of a
 // permeameter. (1) is discretised with the Brookshaw (1985) / Cleary &
@@ -78,6 +79,7 @@ struct PorePressureReport {
 
 struct PorePressureScratch {
   std::vector<char> unknown;       // 1: saturated sand inside a body (solved for)
+  std::vector<char> headFromWater;  // 1: saturated surface sand under free water (known: the water's head)
   std::vector<Real> waterPressure;  // free water touching sand: its Shepard-averaged head, as a pressure at x_i
   std::vector<Real> pairWeight;    // w_ij of (2) per neighbour-list slot, 0 unless i is unknown
   std::vector<double> diagonal;    // sum_j w_ij

@@ -72,7 +72,7 @@ OrderedJson sceneToJson(const Scene& scene) {
     OrderedJson o;
     writeShape(o, b.shape);
     OrderedJson keys = keysToJson(boundaryKeys(), b);
-    if (b.shape.kind != ShapeSpec::Kind::Box) keys.erase("open"), keys.erase("slipFaces");  // box faces
+    if (b.shape.kind != ShapeSpec::Kind::Box) keys.erase("open"), keys.erase("slipFaces"), keys.erase("drainFaces");  // box faces
     for (const auto& [key, value] : keys.items()) o[key] = value;
     boundaries.push_back(o);
   }

@@ -86,6 +86,7 @@ struct BoundarySpec {
   ShapeSpec shape;
   std::vector<std::string> openFaces;  // box faces left open: -x +x -y +y -z +z ("top" = +y)
   std::vector<std::string> slipFaces;  // box faces without friction (symmetry planes of a wider flow)
+  std::vector<std::string> drainFaces;  // box faces that drain the sand's pore water at p_w = 0
   double friction = 0;                 // Akinci boundary viscosity coefficient sigma_b
   double sandFriction = 0.6;           // Coulomb coefficient between sand and this wall
   double stickiness = 0;               // m/s^2: peak pull on damp sand (CBP05 sec. 3.2, scaled by c(S)/c_wet)

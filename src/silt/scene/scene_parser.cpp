@@ -358,8 +358,9 @@ Scene parseScene(const OrderedJson& document, const std::string& file) {
       BoundarySpec bs;
       bs.shape = readShape(b, true);
       readKeys(b, boundaryKeys(), bs);
-      // "open" and "slipFaces" name box faces: "top" is "+y", "bottom" "-y", "none" none.
-      for (auto [key, faces] : {std::pair{"open", &bs.openFaces}, std::pair{"slipFaces", &bs.slipFaces}}) {
+      // "open", "slipFaces" and "drainFaces" name box faces: "top" is "+y", "bottom" "-y", "none" none.
+      for (auto [key, faces] : {std::pair{"open", &bs.openFaces}, std::pair{"slipFaces", &bs.slipFaces},
+                                std::pair{"drainFaces", &bs.drainFaces}}) {
         std::vector<std::string> named;
         for (const std::string& face : *faces)
           if (face != "none") named.push_back(face == "top" ? "+y" : face == "bottom" ? "-y" : face);

@@ -208,6 +208,10 @@ const std::vector<KeySpec<BoundarySpec>>& boundaryKeys() {
        "box boundaries: the faces without friction for sand and water (no `friction`, `sandFriction` or "
        "`stickiness`): a symmetry plane, for a slice standing for the middle of a wider flow "
        "(scenes/sand_column.json)"},
+      {"drainFaces", "–", &B::drainFaces, 0, 0, "", faces,
+       "box boundaries: the faces that drain the sand's pore water, a filter open to the air at p_w = 0 (a "
+       "permeameter's outlet, a drained floor). Sand next to them loses stored water at the Darcy rate of the "
+       "head between its pores and the drain, never gains any; `stats.jsonl` books it as `water.drained`"},
       {"friction", "–", &B::friction, 0, 100, "[0, 100]", {},
        "the Akinci boundary viscosity σ_b for water and mud. 0 means slip"},
       {"sandFriction", "–", &B::sandFriction, 0, 10, "[0, 10]", {},

@@ -38,7 +38,8 @@ VolumeSamples sampleBoundary(const BoundarySpec& spec, const Scene& scene, doubl
     return s;
   };
   switch (shape.kind) {
-    case ShapeSpec::Kind::Box: return sampleBoxContainer(shape.min, shape.max, dx, spec.openFaces, spec.slipFaces);
+    case ShapeSpec::Kind::Box: return sampleBoxContainer(shape.min, shape.max, dx, spec.openFaces, spec.slipFaces,
+                                                          spec.drainFaces);
     case ShapeSpec::Kind::Sphere: return surface(sampleSphereSurface(shape.center, shape.radius, dx));
     case ShapeSpec::Kind::Plane:
       return surface(samplePlane(shape.point, shape.normal, scene.domainMin, scene.domainMax, dx));
@@ -231,6 +232,10 @@ World buildWorld(const Scene& sceneIn, bool settle) {
       world.boundary.sandFriction.push_back(slip ? Real(0) : Real(b.sandFriction));
       world.boundary.stickiness.push_back(slip ? Real(0) : Real(b.stickiness));
       world.hasStickyWalls = world.hasStickyWalls || b.stickiness > 0;
+      const bool drain = !samples.drain.empty() && samples.drain[k];
+      world.boundary.drain.push_back(drain ? 1 : 0);
+      world.boundary.drainPoint.push_back(drain ? samples.drainPoint[k].cast<Real>() : world.boundary.position.back());
+      world.hasDrains = world.hasDrains || drain;
     }
   }
   finalizeBoundary(world.boundary, world.kernel, p.domainMin, p.domainMax - p.domainMin);

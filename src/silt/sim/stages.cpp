@@ -106,8 +106,9 @@ class DarcyFlowStage final : public Stage {
     const int substeps = porousSubsteps(dt, porousTimeStepLimit(world.materials, darcyParams(p)));
     startDarcyStep(ps.size(), world.porous);
     for (int k = 0; k < substeps; ++k) {
-      diffuseStoredWater(ps, world.fluidNeighbours, world.kernel, world.materials, darcyParams(p),
-                         dt / Real(substeps), world.porous);
+      world.ledger.drainedWater +=
+          diffuseStoredWater(ps, world.fluidNeighbours, world.boundary, world.boundaryNeighbours, world.kernel,
+                             world.materials, darcyParams(p), dt / Real(substeps), world.porous);
       updateMaterialLaws(ps, world.materials, p.waterDensity, p.bulkVolume);
     }
     world.lastPorousSubsteps = substeps;
@@ -122,8 +123,10 @@ class AbsorptionStage final : public Stage {
   void run(World& world, Real dt) override {
     ParticleStore& ps = world.particles;
     const SimulationParams& p = world.params;
-    absorbWater(ps, world.fluidNeighbours, world.kernel, world.materials,
-                {p.waterMaterial, p.waterDensity, p.bulkVolume, p.minFluidMass}, dt, world.absorbedFlags,
+    // With "terzaghi", saturated sand under free water stays full (absorption.h).
+    const AbsorptionParams absorption{p.waterMaterial, p.waterDensity, p.bulkVolume, p.minFluidMass,
+                                      world.effectiveStress};
+    absorbWater(ps, world.fluidNeighbours, world.kernel, world.materials, absorption, dt, world.absorbedFlags,
                 world.absorption);
     updateMaterialLaws(ps, world.materials, p.waterDensity, p.bulkVolume);
   }

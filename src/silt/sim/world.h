@@ -56,6 +56,7 @@ struct MassLedger {
   std::uint64_t sandEmittedCount = 0;  // water particles born from oversaturated sand
   std::uint64_t sandMergedCount = 0;   // light water particles topped up from it instead
   double sandEmittedMass = 0;          // kg of water the sand gave back
+  double drainedWater = 0;             // kg of stored water that left through draining faces
 };
 
 // Wall-clock seconds per stage of the step, summed over steps.
@@ -102,6 +103,7 @@ struct World {
   PlasticStressSettings plasticSettings;  // simulation.granularTolerance, granularIterations
   PlasticStressReport plasticReport;      // the last step's
   bool hasStickyWalls = false;  // a boundary with stickiness > 0
+  bool hasDrains = false;       // a boundary with drainFaces
   bool interphaseDrag = false;  // simulation.interphaseDrag is "darcyForchheimer"
   bool effectiveStress = false;  // simulation.effectiveStress is "terzaghi"
   PorePressureSettings porePressureSettings;  // simulation.porePressureTolerance, porePressureIterations
