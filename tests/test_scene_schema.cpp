@@ -160,6 +160,12 @@ TEST(SceneSchema, ShapeKeysReadTheirForms) {
   bad = scene;
   bad["boundaries"][0]["open"] = "up";
   rejected(bad, "boundaries[0].open: found \"up\"; expected one of \"none\", \"top\"");
+  // drainFaces reads like the others, and a face cannot be open and drain.
+  bad = scene;
+  bad["boundaries"][0]["drainFaces"] = OrderedJson::array({"bottom", "-x"});
+  EXPECT_EQ(parseScene(bad, "schema-test.json").boundaries[0].drainFaces, (std::vector<std::string>{"-y", "-x"}));
+  bad["boundaries"][0]["drainFaces"] = "top";
+  rejected(bad, "boundaries[0].drainFaces: found \"top\"; expected faces that are not open (\"+y\" is in \"open\"");
 }
 
 TEST(SceneSchema, RunJsonCarriesEveryKey) {

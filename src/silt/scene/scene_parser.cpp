@@ -1,5 +1,6 @@
 #include "silt/scene/scene_parser.h"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -368,6 +369,11 @@ Scene parseScene(const OrderedJson& document, const std::string& file) {
         if (!faces->empty() && bs.shape.kind != ShapeSpec::Kind::Box)
           fail(file, b.pathOf(key), describe(b.raw(key)), std::string("\"") + key + "\" only on a box boundary");
       }
+      // An open face has no wall samples, so it could not drain: say so rather than drain nothing.
+      for (const std::string& face : bs.drainFaces)
+        if (std::find(bs.openFaces.begin(), bs.openFaces.end(), face) != bs.openFaces.end())
+          fail(file, b.pathOf("drainFaces"), describe(b.raw("drainFaces")),
+               "faces that are not open (\"" + face + "\" is in \"open\": an open face has no wall to drain through)");
       b.rejectUnknownKeys();
       scene.boundaries.push_back(bs);
     }

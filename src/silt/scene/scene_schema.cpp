@@ -210,7 +210,7 @@ const std::vector<KeySpec<BoundarySpec>>& boundaryKeys() {
        "(scenes/sand_column.json)"},
       {"drainFaces", "–", &B::drainFaces, 0, 0, "", faces,
        "box boundaries: the faces that drain the sand's pore water, a filter open to the air at p_w = 0 (a "
-       "permeameter's outlet, a drained floor). Sand next to them loses stored water at the Darcy rate of the "
+       "permeameter's outlet, a drained floor), never an open face. Sand next to them loses stored water at the Darcy rate of the "
        "head between its pores and the drain, never gains any; `stats.jsonl` books it as `water.drained`"},
       {"friction", "–", &B::friction, 0, 100, "[0, 100]", {},
        "the Akinci boundary viscosity σ_b for water and mud. 0 means slip"},
