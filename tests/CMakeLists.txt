@@ -5,6 +5,7 @@ add_executable(silt_tests
   test_main.cpp
   ${CMAKE_SOURCE_DIR}/src/silt/app/thread_policy.cpp
   test_kernel.cpp
+  test_conjugate_gradient.cpp
   test_neighbours.cpp
   test_scene.cpp
   test_io.cpp

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <limits>
 
+#include "silt/core/conjugate_gradient.h"
 #include "silt/core/ordered_sum.h"
 
 namespace silt {
@@ -32,10 +33,8 @@ void ImplicitViscositySolver::apply(ParticleStore& ps, const NeighbourLists& nei
   pairTerm_.resize(neighbours.index.size());
   inverseDiagonal_.resize(n);
   solution_.resize(n);
-  residual_.resize(n);
-  preconditioned_.resize(n);
-  direction_.resize(n);
   product_.resize(n);
+  solver_.residual.resize(n);
   const Vec3* x = ps.position.data();
   const Real* m = ps.mass.data();
   const Real* rho = ps.density.data();
@@ -69,38 +68,15 @@ void ImplicitViscositySolver::apply(ParticleStore& ps, const NeighbourLists& nei
   }
   multiply(ps, neighbours, solution_, product_);
 #pragma omp parallel for schedule(static)
-  for (std::size_t i = 0; i < n; ++i) {
-    residual_[i] = m[i] * solution_[i] - product_[i];  // b - A x_0, b = m v* and x_0 = v*
-    preconditioned_[i] = inverseDiagonal_[i] * residual_[i];
-    direction_[i] = preconditioned_[i];
-  }
-  auto dot = [&](const std::vector<Vec3>& a, const std::vector<Vec3>& b) {
-    return orderedSum(n, partial_, [&](std::size_t i) { return double(a[i].dot(b[i])); });
-  };
-  const double initialNorm = std::sqrt(dot(residual_, residual_));
-  double rz = dot(residual_, preconditioned_);
-  double norm = initialNorm;
-  while (initialNorm > 0 && norm > double(settings_.tolerance) * initialNorm &&
-         report.iterations < settings_.maxIterations) {
-    multiply(ps, neighbours, direction_, product_);
-    const double curvature = dot(direction_, product_);
-    if (!(curvature > 0)) break;  // the exact solution (or round-off): nothing left to descend
-    const Real alpha = Real(rz / curvature);
-#pragma omp parallel for schedule(static)
-    for (std::size_t i = 0; i < n; ++i) {
-      solution_[i] += alpha * direction_[i];
-      residual_[i] -= alpha * product_[i];
-      preconditioned_[i] = inverseDiagonal_[i] * residual_[i];
-    }
-    ++report.iterations;
-    norm = std::sqrt(dot(residual_, residual_));
-    const double rzNext = dot(residual_, preconditioned_);
-    const Real beta = Real(rzNext / rz);
-    rz = rzNext;
-#pragma omp parallel for schedule(static)
-    for (std::size_t i = 0; i < n; ++i) direction_[i] = preconditioned_[i] + beta * direction_[i];
-  }
-  report.residual = initialNorm > 0 ? norm / initialNorm : 0;
+  for (std::size_t i = 0; i < n; ++i) solver_.residual[i] = m[i] * solution_[i] - product_[i];  // b - A x_0, b = m v*
+  const double initialNorm = std::sqrt(orderedSum(
+      n, solver_.partial, [&](std::size_t i) { return double(solver_.residual[i].squaredNorm()); }));
+  const ConjugateGradientResult solved = solveConjugateGradient(
+      solution_, [&](const std::vector<Vec3>& u, std::vector<Vec3>& out) { multiply(ps, neighbours, u, out); },
+      [&](std::size_t i, const Vec3& r) -> Vec3 { return inverseDiagonal_[i] * r; },
+      double(settings_.tolerance) * initialNorm, settings_.maxIterations, solver_);
+  report.iterations = solved.iterations;
+  report.residual = initialNorm > 0 ? solved.residualNorm / initialNorm : 0;
   // The viscous velocity as an acceleration: a = (v_new - v) / dt.
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < n; ++i) ps.acceleration[i] = (solution_[i] - ps.velocity[i]) / dt;

@@ -10,6 +10,7 @@
 // the solver's tolerance. v* is v + dt a (the other non-pressure forces).
 // With equal densities the operator is the explicit one; at a water-mud
 // interface it takes the pair's mean density instead of the neighbour's.
+#include "silt/core/conjugate_gradient.h"
 #include "silt/fluid/viscosity_solver.h"
 
 namespace silt {
@@ -32,8 +33,8 @@ class ImplicitViscositySolver final : public ViscositySolver {
   ViscositySolverSettings settings_;
   std::vector<Vec3> pairTerm_;         // per neighbour slot: dt K nu_ij m_i m_j / rho_ij / (r^2 + eps) grad W_ij
   std::vector<Mat3> inverseDiagonal_;  // per particle: the inverse of A's 3x3 diagonal block
-  std::vector<Vec3> solution_, residual_, preconditioned_, direction_, product_;
-  std::vector<double> partial_;
+  std::vector<Vec3> solution_, product_;
+  ConjugateGradientScratch<Vec3> solver_;
 };
 
 }  // namespace silt

@@ -20,8 +20,6 @@ void solvePorePressure(ParticleStore& particles, const NeighbourLists& neighbour
   scratch.diagonal.resize(n);
   scratch.rightSide.resize(n);
   scratch.solution.resize(n);
-  scratch.residual.resize(n);
-  scratch.direction.resize(n);
   scratch.product.resize(n);
   scratch.pairWeight.resize(neighbours.index.size());
   const Vec3* x = particles.position.data();
@@ -200,39 +198,18 @@ void solvePorePressure(ParticleStore& particles, const NeighbourLists& neighbour
   report.unknowns = std::size_t(orderedSum(n, scratch.partial, [&](std::size_t i) { return double(scratch.unknown[i]); }));
   if (report.unknowns == 0) return;
 
-  // Jacobi-preconditioned conjugate gradients; r = b - A u, z = r / diag.
+  // Jacobi-preconditioned conjugate gradients (core/conjugate_gradient.h), from r = b - A u.
   multiply(scratch.solution, scratch.product);
+  scratch.solver.residual.resize(n);
 #pragma omp parallel for schedule(static)
-  for (std::size_t i = 0; i < n; ++i) {
-    scratch.residual[i] = scratch.unknown[i] ? scratch.rightSide[i] - scratch.product[i] : 0;
-    scratch.direction[i] = scratch.residual[i] / scratch.diagonal[i];
-  }
+  for (std::size_t i = 0; i < n; ++i)
+    scratch.solver.residual[i] = scratch.unknown[i] ? scratch.rightSide[i] - scratch.product[i] : 0;
   const double rightNorm = std::sqrt(dot(scratch.rightSide, scratch.rightSide));
-  double norm = std::sqrt(dot(scratch.residual, scratch.residual));
-  auto preconditionedDot = [&]() {
-    return orderedSum(n, scratch.partial,
-                      [&](std::size_t i) { return scratch.residual[i] * scratch.residual[i] / scratch.diagonal[i]; });
-  };
-  double rz = preconditionedDot();
-  while (norm > double(settings.tolerance) * rightNorm && report.iterations < settings.maxIterations) {
-    multiply(scratch.direction, scratch.product);
-    const double curvature = dot(scratch.direction, scratch.product);
-    if (!(curvature > 0)) break;  // converged to round-off (or a region with no known neighbour)
-    const double alpha = rz / curvature;
-#pragma omp parallel for schedule(static)
-    for (std::size_t i = 0; i < n; ++i) {
-      scratch.solution[i] += alpha * scratch.direction[i];
-      scratch.residual[i] -= alpha * scratch.product[i];
-    }
-    ++report.iterations;
-    norm = std::sqrt(dot(scratch.residual, scratch.residual));
-    const double rzNext = preconditionedDot();
-    const double beta = rzNext / rz;
-    rz = rzNext;
-#pragma omp parallel for schedule(static)
-    for (std::size_t i = 0; i < n; ++i)
-      scratch.direction[i] = scratch.residual[i] / scratch.diagonal[i] + beta * scratch.direction[i];
-  }
+  const ConjugateGradientResult solved = solveConjugateGradient(
+      scratch.solution, multiply, [&](std::size_t i, double r) { return r / scratch.diagonal[i]; },
+      double(settings.tolerance) * rightNorm, settings.maxIterations, scratch.solver);
+  report.iterations = solved.iterations;
+  const double norm = solved.residualNorm;
   report.residual = rightNorm > 0 ? norm / rightNorm : 0;
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < n; ++i)

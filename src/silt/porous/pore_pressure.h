@@ -39,6 +39,7 @@
 #include <vector>
 
 #include "silt/boundary/boundary_particles.h"
+#include "silt/core/conjugate_gradient.h"
 #include "silt/core/kernel.h"
 #include "silt/core/material.h"
 #include "silt/core/neighbour_grid.h"
@@ -84,8 +85,9 @@ struct PorePressureScratch {
   std::vector<Real> pairWeight;    // w_ij of (2) per neighbour-list slot, 0 unless i is unknown
   std::vector<double> diagonal;    // sum_j w_ij
   std::vector<double> rightSide;   // the gravity source and the known neighbours' p
-  std::vector<double> solution, residual, direction, product;
+  std::vector<double> solution, product;
   std::vector<double> partial;     // ordered-sum blocks
+  ConjugateGradientScratch<double> solver;
 };
 
 // Solves (2) and writes particles.porePressure: 0 for water and unsaturated
