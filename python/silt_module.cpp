@@ -171,6 +171,11 @@ PYBIND11_MODULE(_silt, m) {
           },
           py::arg("t"))
       .def_property_readonly("particles", [](const silt::Simulation& s) { return frameToDict(s.frame()); })
+      .def_property_readonly(
+          "stats",
+          [](const silt::Simulation& s) { return py::module_::import("json").attr("loads")(s.stats().dump()); },
+          "The state now as a dict, with the keys of a line of stats.jsonl: time, steps, particles and mass per "
+          "material, water (free, stored, total, drained, ...), the solvers' iterations")
       .def("write_frame", &silt::Simulation::writeFrame, py::arg("dir"), py::call_guard<py::gil_scoped_release>())
       .def("write_checkpoint", &silt::Simulation::writeCheckpoint, py::arg("path"),
            py::call_guard<py::gil_scoped_release>())

@@ -155,3 +155,20 @@ def test_the_stage_list_follows_the_scene():
     # The settling moved the particles off the lattice start.
     moved = np.abs(settled.particles["position"] - lattice.particles["position"]).max()
     assert moved > 1e-6
+
+
+def test_stats_are_the_stats_jsonl_line_of_the_state_now(cli_run):
+    # After advancing to a frame time, the dict holds what `silt run` wrote
+    # for that frame (all but the wall time); water is conserved through it.
+    import json
+    sim = small_simulation()
+    sim.advance_to(2 / 30)
+    stats = sim.stats
+    line = json.loads((cli_run / "stats.jsonl").read_text().splitlines()[2])
+    assert stats["frame"] == 2 and stats["wall"] > 0
+    for key in line:
+        if key != "wall":
+            assert stats[key] == line[key], key
+    water = stats["water"]
+    assert water["total"] == pytest.approx(water["free"] + water["stored"], rel=1e-12)
+    assert water["drained"] == 0

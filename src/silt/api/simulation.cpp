@@ -11,6 +11,7 @@
 #include "silt/io/checkpoint.h"
 #include "silt/io/frame_reader.h"
 #include "silt/io/output_directory.h"
+#include "silt/io/stats.h"
 #include "silt/render/render_run.h"
 #include "silt/scene/scene_parser.h"
 #include "silt/sim/step.h"
@@ -46,12 +47,18 @@ void Simulation::applyThreads() const {
 
 bool Simulation::advanceTo(double t, const StopRequest& stop) {
   applyThreads();
+  const double start = omp_get_wtime();
   const FrameSchedule s = schedule();
+  bool reached = true;
   // The frame times strictly between now and t, each landed on exactly, as runFrames does.
-  for (int k = int(std::floor(world_.time * s.fps + 1e-9)) + 1; s.timeOf(k) < t; ++k)
-    if (!silt::advanceTo(world_, s.timeOf(k), stop)) return false;
-  return silt::advanceTo(world_, t, stop);
+  for (int k = int(std::floor(world_.time * s.fps + 1e-9)) + 1; reached && s.timeOf(k) < t; ++k)
+    reached = silt::advanceTo(world_, s.timeOf(k), stop);
+  if (reached) reached = silt::advanceTo(world_, t, stop);
+  wallSeconds_ += omp_get_wtime() - start;
+  return reached;
 }
+
+OrderedJson Simulation::stats() const { return frameStats(world_, frameIndexNow(), wallSeconds_); }
 
 int Simulation::frameIndexNow() const { return int(std::lround(world_.time * schedule().fps)); }
 
@@ -117,6 +124,7 @@ RunSummary Simulation::run(const std::string& dir, const RunOptions& options) {
       nextFrame_, options.stop);
   nextFrame_ = summary.lastFrame + 1;
   summary.wallSeconds = omp_get_wtime() - start;
+  wallSeconds_ += summary.wallSeconds;
   summary.particleSteps = world_.particleSteps - particleStepsBefore;
   if (!summary.finished) {
     // Between two frames: the checkpoint holds the state now, and a resumed

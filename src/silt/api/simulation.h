@@ -80,6 +80,11 @@ class Simulation {
   // nearest to time().
   Frame frame() const;
   int frameIndexNow() const;
+  // The statistics of the state now, as `run` writes them to a line of
+  // stats.jsonl (io/stats.h): counts and mass per material, the water's
+  // ledger, the solvers' reports. "frame" is frameIndexNow() and "wall" the
+  // seconds this Simulation has spent in advanceTo and run.
+  OrderedJson stats() const;
   // particles_NNNNNN.{ply,vtu} (the scene's output.formats) of the state now
   // into dir, created if missing; byte-identical to `silt run`'s frame NNNNNN.
   void writeFrame(const std::string& dir) const;
@@ -104,6 +109,7 @@ class Simulation {
   int nextFrame_ = 0;
   bool resumed_ = false;
   int threads_ = 0;
+  double wallSeconds_ = 0;
 };
 
 }  // namespace silt
