@@ -15,6 +15,7 @@ struct BoundaryParticles {
   std::vector<Real> sandFriction;  // Coulomb coefficient against sand
   std::vector<Real> stickiness;    // peak stickiness pull on damp sand, m/s^2 (0: not sticky)
   std::vector<char> drain;         // 1: drains the sand's pore water at p_w = 0 (a boundary's drainFaces)
+  bool anyDrain = false;           // some sample drains: the flows look for drains only then
   // Per sample, the point of its draining face: the face is at p = 0, and the
   // water in the filter behind it at that face's head, so the sample holds
   // p_b = rho_w g . (x_b - drainPoint_b).

@@ -140,7 +140,8 @@ double diffuseStoredWater(ParticleStore& particles, const NeighbourLists& neighb
     // Outflow into draining faces, p = 0 behind them (outflow only: a drain gives no water).
     const MaterialParams& mi = materials[mat[i]];
     Real drain = 0;
-    for (std::uint32_t k = boundaryNeighbours.begin(i); k < boundaryNeighbours.end(i); ++k) {
+    const std::uint32_t drainEnd = boundary.anyDrain ? boundaryNeighbours.end(i) : boundaryNeighbours.begin(i);
+    for (std::uint32_t k = boundaryNeighbours.begin(i); k < drainEnd; ++k) {
       const std::uint32_t b = boundaryNeighbours.index[k];
       if (!boundary.drains(b)) continue;
       const Vec3 xib = x[i] - boundary.position[b];

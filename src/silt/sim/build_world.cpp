@@ -235,7 +235,7 @@ World buildWorld(const Scene& sceneIn, bool settle) {
       const bool drain = !samples.drain.empty() && samples.drain[k];
       world.boundary.drain.push_back(drain ? 1 : 0);
       world.boundary.drainPoint.push_back(drain ? samples.drainPoint[k].cast<Real>() : world.boundary.position.back());
-      world.hasDrains = world.hasDrains || drain;
+      world.boundary.anyDrain = world.boundary.anyDrain || drain;
     }
   }
   finalizeBoundary(world.boundary, world.kernel, p.domainMin, p.domainMax - p.domainMin);

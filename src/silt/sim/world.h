@@ -103,7 +103,6 @@ struct World {
   PlasticStressSettings plasticSettings;  // simulation.granularTolerance, granularIterations
   PlasticStressReport plasticReport;      // the last step's
   bool hasStickyWalls = false;  // a boundary with stickiness > 0
-  bool hasDrains = false;       // a boundary with drainFaces
   bool interphaseDrag = false;  // simulation.interphaseDrag is "darcyForchheimer"
   bool effectiveStress = false;  // simulation.effectiveStress is "terzaghi"
   PorePressureSettings porePressureSettings;  // simulation.porePressureTolerance, porePressureIterations
