@@ -3,6 +3,7 @@
 #include <cmath>
 #include <limits>
 
+#include "silt/core/laplacian_weight.h"
 #include "silt/core/ordered_sum.h"
 
 namespace silt {
@@ -51,8 +52,7 @@ void computeConductance(std::size_t i, const ParticleStore& particles, const Nei
                         const DarcyParams& params, std::vector<Real>& conductance) {
   const Vec3* x = particles.position.data();
   const MaterialIndex* mat = particles.material.data();
-  const Real epsilon = Real(0.01) * params.smoothingLength * params.smoothingLength;
-  const Real v2 = params.bulkVolume * params.bulkVolume;
+  const Real epsilon = laplacianEpsilon(params.smoothingLength);
   const MaterialParams& mi = materials[mat[i]];
   for (std::uint32_t k = neighbours.begin(i); k < neighbours.end(i); ++k) {
     const std::uint32_t j = neighbours.index[k];
@@ -63,9 +63,9 @@ void computeConductance(std::size_t i, const ParticleStore& particles, const Nei
     }
     const Vec3 xij = x[i] - x[j];
     const Real r2 = xij.squaredNorm();
-    const Real xDotGrad = xij.dot(kernel.gradient(xij, std::sqrt(r2)));
     const Real permeability = 2 * mi.permeability * mj.permeability / (mi.permeability + mj.permeability);
-    conductance[k] = -params.waterDensity * 2 * permeability / params.waterViscosity * v2 * xDotGrad / (r2 + epsilon);
+    conductance[k] = params.waterDensity * permeability / params.waterViscosity * params.bulkVolume *
+                     laplacianPairWeight(params.bulkVolume, xij, kernel.gradient(xij, std::sqrt(r2)), r2, epsilon);
   }
 }
 }  // namespace
@@ -85,7 +85,7 @@ double diffuseStoredWater(ParticleStore& particles, const NeighbourLists& neighb
   if (scratch.conductanceReady.size() != n) scratch.conductanceReady.assign(n, 0);
   const Vec3* x = particles.position.data();
   const MaterialIndex* mat = particles.material.data();
-  const Real epsilon = Real(0.01) * params.smoothingLength * params.smoothingLength;
+  const Real epsilon = laplacianEpsilon(params.smoothingLength);
   // Hydraulic potential (docs/model.md): p(S) = k_p S + k_o max(0, S - 1), the pore
   // pressure where it is solved (0 elsewhere), gravity folded in.
 #pragma omp parallel for schedule(static)
@@ -146,9 +146,9 @@ double diffuseStoredWater(ParticleStore& particles, const NeighbourLists& neighb
       if (!boundary.drains(b)) continue;
       const Vec3 xib = x[i] - boundary.position[b];
       const Real r2 = xib.squaredNorm();
-      const Real xDotGrad = xib.dot(kernel.gradient(xib, std::sqrt(r2)));
-      const Real conductance = -params.waterDensity * 2 * mi.permeability / params.waterViscosity *
-                               params.bulkVolume * boundary.volume[b] * xDotGrad / (r2 + epsilon);
+      const Real conductance =
+          params.waterDensity * mi.permeability / params.waterViscosity * params.bulkVolume *
+          laplacianPairWeight(boundary.volume[b], xib, kernel.gradient(xib, std::sqrt(r2)), r2, epsilon);
       // The face is at p = 0 in full pores; the sample extrapolates through it (boundary_particles.h).
       const Real dPhi = boundary.drainFactor(b, x[i]) *
                         (scratch.potential[i] -

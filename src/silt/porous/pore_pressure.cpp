@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "silt/core/laplacian_weight.h"
 #include "silt/core/ordered_sum.h"
 
 namespace silt {
@@ -27,7 +28,7 @@ void solvePorePressure(ParticleStore& particles, const NeighbourLists& neighbour
   const Real* saturation = particles.saturation.data();
   Real* porePressure = particles.porePressure.data();
   const Real volume = params.bulkVolume;
-  const Real epsilon = Real(0.01) * params.smoothingLength * params.smoothingLength;
+  const Real epsilon = laplacianEpsilon(params.smoothingLength);
 
   // One pass over each saturated particle's pairs: the pair weights of (2),
   // the diagonal and the gravity source, and whether the particle is an
@@ -64,7 +65,7 @@ void solvePorePressure(ParticleStore& particles, const NeighbourLists& neighbour
         const Real permeability =
             mj.isSand ? 2 * mi.permeability * mj.permeability / (mi.permeability + mj.permeability) : mi.permeability;
         // The same float expression from either side of an unknown pair, so the matrix is symmetric.
-        const Real w = -2 * permeability * volume * xij.dot(gradW) / (r2 + epsilon);
+        const Real w = permeability * laplacianPairWeight(volume, xij, gradW, r2, epsilon);
         scratch.pairWeight[k] = w;
         diagonal += w;
         gravitySource += double(w) * double(rhoW * params.gravity.dot(xij));
@@ -83,7 +84,7 @@ void solvePorePressure(ParticleStore& particles, const NeighbourLists& neighbour
           // sand's own permeability.
           // The pair term w (H_i - H_b) = w beta (H_i - H_face), H = p - rho_w g . x
           // the head and H_face = -rho_w g . x_face (boundary_particles.h).
-          const Real w = -2 * mi.permeability * boundary.volume[b] * xib.dot(gradW) / (r * r + epsilon) *
+          const Real w = mi.permeability * laplacianPairWeight(boundary.volume[b], xib, gradW, r * r, epsilon) *
                          boundary.drainFactor(b, x[i]);
           diagonal += w;
           gravitySource += double(w) * double(rhoW * params.gravity.dot(x[i] - boundary.drainPoint[b]));
@@ -116,6 +117,30 @@ void solvePorePressure(ParticleStore& particles, const NeighbourLists& neighbour
     if (!inside) porePressure[i] = surfacePressure;
   }
 
+  // The Shepard mean over the free water around i of the head p - rho_w g . x,
+  // with p read from waterPressureOf(j), returned as a pressure at x_i.
+  struct WaterHead {
+    Real pressure = 0;
+    bool found = false, touchesSand = false;
+  };
+  auto shepardWaterHead = [&](std::size_t i, auto waterPressureOf) {
+    WaterHead mean;
+    double head = 0, weightSum = 0;
+    for (std::uint32_t k = neighbours.begin(i); k < neighbours.end(i); ++k) {
+      const std::uint32_t j = neighbours.index[k];
+      if (materials[mat[j]].isSand) {
+        mean.touchesSand = true;
+        continue;
+      }
+      const double weight = kernel.value((x[i] - x[j]).norm());
+      head += weight * double(waterPressureOf(j) - rhoW * params.gravity.dot(x[j]));
+      weightSum += weight;
+    }
+    mean.found = weightSum > 0;
+    if (mean.found) mean.pressure = Real(head / weightSum + double(rhoW * params.gravity.dot(x[i])));
+    return mean;
+  };
+
   // The free water's pressure as the pores see it: the head p - rho_w g . x,
   // Shepard-averaged over the water around each water particle that touches
   // sand. The layer of water on a bed alternates in pressure with the next
@@ -125,20 +150,8 @@ void solvePorePressure(ParticleStore& particles, const NeighbourLists& neighbour
   for (std::size_t i = 0; i < n; ++i) {
     scratch.waterPressure[i] = 0;
     if (materials[mat[i]].isSand) continue;
-    bool touchesSand = false;
-    double head = 0, weightSum = 0;
-    for (std::uint32_t k = neighbours.begin(i); k < neighbours.end(i); ++k) {
-      const std::uint32_t j = neighbours.index[k];
-      if (materials[mat[j]].isSand) {
-        touchesSand = true;
-        continue;
-      }
-      const double weight = kernel.value((x[i] - x[j]).norm());
-      head += weight * double(std::max(Real(0), particles.pressure[j]) - rhoW * params.gravity.dot(x[j]));
-      weightSum += weight;
-    }
-    if (touchesSand && weightSum > 0)
-      scratch.waterPressure[i] = Real(head / weightSum + double(rhoW * params.gravity.dot(x[i])));
+    const WaterHead mean = shepardWaterHead(i, [&](std::uint32_t j) { return std::max(Real(0), particles.pressure[j]); });
+    if (mean.touchesSand && mean.found) scratch.waterPressure[i] = mean.pressure;
   }
 
   // Surface sand under free water: the Shepard mean of the heads of the water
@@ -146,16 +159,8 @@ void solvePorePressure(ParticleStore& particles, const NeighbourLists& neighbour
 #pragma omp parallel for schedule(dynamic, 256)
   for (std::size_t i = 0; i < n; ++i) {
     if (!scratch.headFromWater[i]) continue;
-    double head = 0, weightSum = 0;
-    for (std::uint32_t k = neighbours.begin(i); k < neighbours.end(i); ++k) {
-      const std::uint32_t j = neighbours.index[k];
-      if (materials[mat[j]].isSand) continue;
-      const double weight = kernel.value((x[i] - x[j]).norm());
-      head += weight * double(scratch.waterPressure[j] - rhoW * params.gravity.dot(x[j]));
-      weightSum += weight;
-    }
-    if (weightSum > 0)
-      porePressure[i] = std::max(Real(0), Real(head / weightSum + double(rhoW * params.gravity.dot(x[i]))));
+    const WaterHead mean = shepardWaterHead(i, [&](std::uint32_t j) { return scratch.waterPressure[j]; });
+    if (mean.found) porePressure[i] = std::max(Real(0), mean.pressure);
   }
 
   // The known neighbours moved to the right side of (2), from the weights
