@@ -148,8 +148,18 @@ TEST(PorePressure, ADrainingFloorDrainsTheBedAndBooksTheWater) {
   const double start = water();
   advanceTo(w, 0.1);
   EXPECT_NEAR(water(), start, 1e-9 * start);
-  // Darcy's law gives 1.96 mm/s through the bed: 0.59 g per 0.1 s over its 3e-3 m².
-  EXPECT_GT(w.ledger.drainedWater, 0.25e-3);
+  // The pore pressure is solved each step with no storage term, so the bed
+  // drains at Darcy's rate from the start: q = K (L + d) / L, 1.96 mm/s under
+  // the 6 cm pond, 0.59 g over 0.1 s through its 3e-3 m². The bound is the
+  // permeameter gate's 10 % (Validation.PermeameterFlowsAtDarcysRate).
+  const double area = 0.1 * 0.03, length = 0.06, pond = 0.06;
+  const int sand = 1;
+  ASSERT_TRUE(w.materials[sand].isSand);
+  const double conductivity =
+      w.materials[sand].permeability * w.params.waterDensity * w.params.gravity.norm() / w.params.waterViscosity;
+  const double darcy = w.params.waterDensity * area * conductivity * (length + pond) / length * 0.1;
+  RecordProperty("drained_over_darcy", std::to_string(w.ledger.drainedWater / darcy));
+  EXPECT_NEAR(w.ledger.drainedWater / darcy, 1, 0.10);
   double bottom = 0;
   int count = 0;
   for (std::size_t i = 0; i < w.particles.size(); ++i)
