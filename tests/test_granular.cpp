@@ -206,6 +206,38 @@ TEST(Validation, DrySandColumnRunoutFollowsLube2005) {
   EXPECT_GT(waterFront, 0.35) << "water must spread to the far wall (0.4 m)";
 }
 
+// Axisymmetric collapse (Lube et al. 2004), scenes/axisymmetric_column.json: a
+// quarter of a dry column of radius r0 = 6 cm in a corner whose two faces slip
+// (its symmetry planes). Runout (r - r0)/r0 = 1.6 a^(1/2) above a = 1.7,
+// within 15 % (validation.md sec. 2), at a = 3. The front is the planar
+// test's: radial bins dx wide, walked out from the axis until one holds less
+// than half a monolayer (a quarter annulus holds pi r dx / (2 dx^2) grains).
+// The low columns (a = 0.5 and 1) run out short (docs/model.md,
+// "Axisymmetric collapse") and are not gated here.
+TEST(Validation, TallAxisymmetricColumnRunoutFollowsLube2004) {
+  const double r0 = 0.06, a = 3;
+  World w = test::loadWorld("scenes/axisymmetric_column.json",
+                            {"bodies.0.scale=[0.06," + std::to_string(a * r0) + ",0.06]", "simulation.endTime=2"});
+  advanceTo(w, 2.0);
+  const double dx = w.params.spacing;
+  std::vector<int> count;
+  double kinetic = 0;
+  for (std::size_t i = 0; i < w.particles.size(); ++i) {
+    const Vec3& x = w.particles.position[i];
+    const std::size_t k = std::size_t(std::hypot(double(x[0]), double(x[2])) / dx);
+    if (k >= count.size()) count.resize(k + 1, 0);
+    ++count[k];
+    kinetic += 0.5 * w.particles.mass[i] * w.particles.velocity[i].squaredNorm();
+  }
+  std::size_t k = 0;
+  while (k < count.size() && count[k] >= 0.5 * kPi * (double(k) + 0.5) / 2) ++k;
+  const double runout = (double(k) * dx - r0) / r0, lube = 1.6 * std::sqrt(a);
+  RecordProperty("runoutA3", std::to_string(runout));
+  RecordProperty("kinetic", std::to_string(kinetic));
+  EXPECT_NEAR(runout, lube, 0.15 * lube);
+  EXPECT_EQ(w.ledger.removedCount[0], 0u);
+}
+
 // A settled dry pile does not creep: between t = 3 s and 4 s, long after the
 // collapse of the a = 2 column has ended (kinetic energy < 1e-5 J by 1 s), no
 // particle moves faster than 1 mm/s on average (the gate).
