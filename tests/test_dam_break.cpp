@@ -25,8 +25,9 @@ double arrival(const std::vector<std::pair<double, double>>& series, double z) {
 }
 }  // namespace
 
-TEST(Validation, DamBreakFrontFollowsMartinMoyce) {
-  World w = test::loadWorld("scenes/dam_break.json");
+// The front every 2 ms, fitted to Table A, and the gates.
+static void checkAgainstMartinMoyce(const std::vector<std::string>& overrides) {
+  World w = test::loadWorld("scenes/dam_break.json", overrides);
   const double a = 0.057, timeScale = std::sqrt(2 * 9.81 / a);
   std::vector<std::pair<double, double>> front{{0.0, 1.0}};
   for (int k = 1; k <= 100; ++k) {
@@ -52,9 +53,18 @@ TEST(Validation, DamBreakFrontFollowsMartinMoyce) {
       bestShift = shift;
     }
   }
-  RecordProperty("meanError", std::to_string(bestMean));
-  RecordProperty("startShift", std::to_string(bestShift));
+  ::testing::Test::RecordProperty("meanError", std::to_string(bestMean));
+  ::testing::Test::RecordProperty("maxError", std::to_string(bestMax));
+  ::testing::Test::RecordProperty("startShift", std::to_string(bestShift));
   EXPECT_LE(bestMean, 0.10) << "shift " << bestShift;
   EXPECT_LE(bestMax, 0.20) << "shift " << bestShift;
   EXPECT_EQ(w.ledger.removedCount[0], 0u);
+}
+
+TEST(Validation, DamBreakFrontFollowsMartinMoyce) { checkAgainstMartinMoyce({}); }
+
+// The same with DFSPH at steps up to 10 ms, so that its velocity CFL sets
+// them (0.2 s in about 190 steps, against 2,450 with WCSPH).
+TEST(Validation, DamBreakFrontFollowsMartinMoyceWithDfsph) {
+  checkAgainstMartinMoyce({"simulation.pressureSolver=\"dfsph\"", "simulation.maxTimeStep=0.01"});
 }
