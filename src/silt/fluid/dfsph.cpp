@@ -200,15 +200,19 @@ void DfsphSolver::addPressureAccelerations(FluidSystem& s, Real dt, PressureSolv
   // The pressure found, p = q delta^2, the next warm start; the pressure that
   // acted in this step, for the sand stages, the wall friction and the frames,
   // is the sum of both solves' (each is a pressure applied over dt: at rest the
-  // divergence-free solve carries most of the weight); the acceleration that
-  // takes v to the corrected v*.
-  const Real invDt = Real(1) / dt;
+  // divergence-free solve carries most of the weight).
+  // The pressure's velocity change goes into v itself, as the divergence-free
+  // solve's does, and particles.acceleration keeps the explicit (non-pressure)
+  // accelerations, so that v += dt a still gives the corrected v*. The step's
+  // acceleration limit 0.25 sqrt(h/|a|) (Monaghan 1992) is a bound for
+  // explicit forces: the implicit pressure's |dv|/dt at an impact grows as the
+  // step shrinks, and the velocity CFL bounds its effect (BK17 sec. 4.1).
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < n; ++i) {
     const Real delta = ps.density[i] / ps.mass[i];
     ps.densityPressure[i] = total_[i] * delta * delta;
     ps.pressure[i] = ps.densityPressure[i] + ps.divergencePressure[i];
-    ps.acceleration[i] = (predictedVelocity_[i] - ps.velocity[i]) * invDt;
+    ps.velocity[i] = predictedVelocity_[i] - dt * ps.acceleration[i];
   }
   extrapolateBoundaryPressure(s.boundary, ps.position, ps.density, ps.pressure, s.boundaryToFluid, s.kernel,
                               s.gravity);

@@ -7,7 +7,9 @@
 //                     also makes the velocity field divergence-free here);
 //   addPressureAccelerations
 //                     after the non-pressure accelerations: adds the
-//                     pressure's part to particles.acceleration, writes
+//                     pressure's part to particles.acceleration (WCSPH, an
+//                     explicit force) or its velocity change to
+//                     particles.velocity (DFSPH, implicit), writes
 //                     particles.pressure (read by the sand stages) and the
 //                     wall pressure (read by the wall friction).
 // The step then integrates v += dt a. The solver owns its scratch; what must
