@@ -206,7 +206,8 @@ void DfsphSolver::addPressureAccelerations(FluidSystem& s, Real dt, PressureSolv
   // accelerations, so that v += dt a still gives the corrected v*. The step's
   // acceleration limit 0.25 sqrt(h/|a|) (Monaghan 1992) is a bound for
   // explicit forces: the implicit pressure's |dv|/dt at an impact grows as the
-  // step shrinks, and the velocity CFL bounds its effect (BK17 sec. 4.1).
+  // step shrinks, and the velocity CFL bounds its effect (Bender & Koschier
+  // 2017 bound their steps by the CFL condition alone).
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < n; ++i) {
     const Real delta = ps.density[i] / ps.mass[i];
