@@ -4,7 +4,8 @@
 //   div(k grad f)_i ~ sum_j k_ij w_ij (f_j - f_i),
 //   w_ij = -2 V_j (x_ij . grad W_ij) / (r^2 + 0.01 h^2)  (>= 0),
 // with x_ij = x_i - x_j. The pore-pressure solve (porous/pore_pressure.cpp)
-// and the Darcy flow of stored water (porous/darcy.cpp) both build on it.
+// and the Darcy flow of stored water (porous/darcy.cpp) both build on it;
+// the viscosity operators (fluid/) share its epsilon.
 // Written once so that the two sides of a pair, and the two users, evaluate
 // the same float expression: x_ij . grad W_ij and r^2 do not change with the
 // pair's order, so w_ij = w_ji bitwise and the matrix or exchange stays

@@ -4,6 +4,7 @@
 #include <limits>
 
 #include "silt/core/conjugate_gradient.h"
+#include "silt/core/laplacian_weight.h"
 #include "silt/core/ordered_sum.h"
 
 namespace silt {
@@ -40,7 +41,7 @@ void ImplicitViscositySolver::apply(ParticleStore& ps, const NeighbourLists& nei
   const Real* rho = ps.density.data();
   const Real* nu = ps.viscosity.data();
   const MaterialIndex* mat = ps.material.data();
-  const Real epsilon = Real(0.01) * smoothingLength * smoothingLength;
+  const Real epsilon = laplacianEpsilon(smoothingLength);
 
   // The pair terms, the diagonal blocks, the start x_0 = v* and r_0 = b - A x_0.
 #pragma omp parallel for schedule(static)

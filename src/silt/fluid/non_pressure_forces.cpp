@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "silt/core/laplacian_weight.h"
 #include "silt/fluid/viscosity_solver.h"
 
 namespace silt {
@@ -18,7 +19,7 @@ void computeNonPressureAccelerations(ParticleStore& particles, const NeighbourLi
   const Real* nuOf = particles.viscosity.data();
   const MaterialIndex* mat = particles.material.data();
   const Real h = params.smoothingLength;
-  const Real epsilon = Real(0.01) * h * h;  // keeps 1/r^2 finite (docs/model.md)
+  const Real epsilon = laplacianEpsilon(h);  // keeps 1/r^2 finite (docs/model.md)
   const Real alphaTerm = 2 * params.artificialViscosity * h * params.speedOfSound;
 
 #pragma omp parallel for schedule(static)
