@@ -53,9 +53,9 @@ static void checkAgainstMartinMoyce(const std::vector<std::string>& overrides) {
       bestShift = shift;
     }
   }
-  ::testing::Test::RecordProperty("meanError", std::to_string(bestMean));
-  ::testing::Test::RecordProperty("maxError", std::to_string(bestMax));
-  ::testing::Test::RecordProperty("startShift", std::to_string(bestShift));
+  ::testing::Test::RecordProperty("meanError", test::figure(bestMean));
+  ::testing::Test::RecordProperty("maxError", test::figure(bestMax));
+  ::testing::Test::RecordProperty("startShift", test::figure(bestShift));
   EXPECT_LE(bestMean, 0.10) << "shift " << bestShift;
   EXPECT_LE(bestMax, 0.20) << "shift " << bestShift;
   EXPECT_EQ(w.ledger.removedCount[0], 0u);

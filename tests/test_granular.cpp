@@ -143,23 +143,43 @@ TEST(RigidClusters, WallFrictionActsOnTheClusterAsOneBody) {
 
 namespace {
 // The front of a deposit as Lube et al. measure it: the end of the continuous
-// layer, not the furthest stray grain. Columns of width dx along the flow are
-// walked from the back wall until one holds less than half a monolayer
-// (half the particles across the channel).
-double depositFront(const World& w, double channelWidth) {
+// layer, not the furthest stray grain. Bins of width dx along the flow
+// (distance from the back wall, or from the axis) are walked outward until
+// bin k holds fewer grains than halfLayer(k), half a monolayer of it.
+template <class Distance, class HalfLayer>
+double depositFront(const World& w, Distance distance, HalfLayer halfLayer) {
   const double dx = w.params.spacing;
   std::vector<int> count;
   for (std::size_t i = 0; i < w.particles.size(); ++i) {
-    const double x = w.particles.position[i][0];
-    if (x < 0) continue;
-    const std::size_t k = std::size_t(x / dx);
+    const double d = distance(w.particles.position[i]);
+    if (d < 0) continue;
+    const std::size_t k = std::size_t(d / dx);
     if (k >= count.size()) count.resize(k + 1, 0);
     ++count[k];
   }
-  const double halfLayer = 0.5 * channelWidth / dx;
   std::size_t k = 0;
-  while (k < count.size() && count[k] >= halfLayer) ++k;
+  while (k < count.size() && count[k] >= halfLayer(k)) ++k;
   return double(k) * dx;
+}
+
+// A planar slice channelWidth across holds channelWidth/dx grains per monolayer bin.
+double planarDepositFront(const World& w, double channelWidth) {
+  const double halfLayer = 0.5 * channelWidth / w.params.spacing;
+  return depositFront(
+      w, [](const Vec3& x) { return double(x[0]); }, [&](std::size_t) { return halfLayer; });
+}
+
+double kineticEnergy(const World& w) {
+  double kinetic = 0;
+  for (std::size_t i = 0; i < w.particles.size(); ++i)
+    kinetic += 0.5 * w.particles.mass[i] * w.particles.velocity[i].squaredNorm();
+  return kinetic;
+}
+
+double totalMass(const World& w) {
+  double mass = 0;
+  for (std::size_t i = 0; i < w.particles.size(); ++i) mass += w.particles.mass[i];
+  return mass;
 }
 }  // namespace
 
@@ -180,15 +200,12 @@ TEST(Validation, DrySandColumnRunoutFollowsLube2005) {
                               {"materials.sand=" + material, "bodies.0.box.max=[0.05," + std::to_string(height) + ",0.03]",
                                "boundaries.0.box.max=[0.4,0.26,0.03]", "domain.max=[0.42,0.28,0.05]"});
     advanceTo(w, endTime);
-    double kinetic = 0;
-    for (std::size_t i = 0; i < w.particles.size(); ++i)
-      kinetic += 0.5 * w.particles.mass[i] * w.particles.velocity[i].squaredNorm();
-    return Result{(depositFront(w, width) - L0) / L0, kinetic, w.ledger.removedCount[0]};
+    return Result{(planarDepositFront(w, width) - L0) / L0, kineticEnergy(w), w.ledger.removedCount[0]};
   };
   const std::string sand = R"({"type":"sand","density":1600,"frictionAngle":33})";
   const Result low = runColumn(0.1, sand, 1.5), high = runColumn(0.2, sand, 2.0);
-  RecordProperty("runoutA2", std::to_string(low.runout));
-  RecordProperty("runoutA4", std::to_string(high.runout));
+  RecordProperty("runoutA2", test::figure(low.runout));
+  RecordProperty("runoutA4", test::figure(high.runout));
   EXPECT_NEAR(low.runout, 1.2 * 2, 0.15 * 1.2 * 2) << "a = 2";
   const double lubeA4 = 1.9 * std::pow(4.0, 2.0 / 3.0);
   EXPECT_NEAR(high.runout, lubeA4, 0.15 * lubeA4) << "a = 4";
@@ -219,22 +236,17 @@ TEST(Validation, TallAxisymmetricColumnRunoutFollowsLube2004) {
   World w = test::loadWorld("scenes/axisymmetric_column.json",
                             {"bodies.0.scale=[0.06," + std::to_string(a * r0) + ",0.06]", "simulation.endTime=2"});
   advanceTo(w, 2.0);
-  const double dx = w.params.spacing;
-  std::vector<int> count;
-  double kinetic = 0;
-  for (std::size_t i = 0; i < w.particles.size(); ++i) {
-    const Vec3& x = w.particles.position[i];
-    const std::size_t k = std::size_t(std::hypot(double(x[0]), double(x[2])) / dx);
-    if (k >= count.size()) count.resize(k + 1, 0);
-    ++count[k];
-    kinetic += 0.5 * w.particles.mass[i] * w.particles.velocity[i].squaredNorm();
-  }
-  std::size_t k = 0;
-  while (k < count.size() && count[k] >= 0.5 * kPi * (double(k) + 0.5) / 2) ++k;
-  const double runout = (double(k) * dx - r0) / r0, lube = 1.6 * std::sqrt(a);
-  RecordProperty("runoutA3", std::to_string(runout));
-  RecordProperty("kinetic", std::to_string(kinetic));
+  // A quarter annulus k dx from the axis holds pi (k + 1/2) / 2 grains per monolayer.
+  const double front = depositFront(
+      w, [](const Vec3& x) { return std::hypot(double(x[0]), double(x[2])); },
+      [](std::size_t k) { return 0.5 * kPi * (double(k) + 0.5) / 2; });
+  const double runout = (front - r0) / r0, lube = 1.6 * std::sqrt(a);
+  const double kinetic = kineticEnergy(w);
+  RecordProperty("runoutA3", test::figure(runout));
+  RecordProperty("kinetic", test::figure(kinetic));
   EXPECT_NEAR(runout, lube, 0.15 * lube);
+  // At rest: 1e-4 of the potential energy released, ~ m g H0 / 4, as in the planar test.
+  EXPECT_LT(kinetic, 1e-4 * totalMass(w) * 9.81 * a * r0 / 4);
   EXPECT_EQ(w.ledger.removedCount[0], 0u);
 }
 
@@ -250,7 +262,7 @@ TEST(Validation, SettledPileDoesNotCreep) {
   double fastest = 0;
   for (std::size_t i = 0; i < w.particles.size(); ++i)
     fastest = std::max(fastest, (w.particles.position[i].cast<double>() - before[w.particles.id[i]]).norm());
-  RecordProperty("fastestMillimetresPerSecond", std::to_string(1000 * fastest));
+  RecordProperty("fastestMillimetresPerSecond", test::figure(1000 * fastest));
   EXPECT_LT(fastest, 1e-3);
 }
 
@@ -282,14 +294,14 @@ TEST(Validation, MoistColumnStandsDryCollapsesSaturatedSlumps) {
   };
   const double dx = 0.005, L0 = 0.05, H0 = 0.1;
   const Shape moist = runColumn(0.4, 1.0);
-  RecordProperty("moistMaxDisplacement", std::to_string(moist.maxDisplacement));
+  RecordProperty("moistMaxDisplacement", test::figure(moist.maxDisplacement));
   EXPECT_LT(moist.maxDisplacement, 0.5 * dx) << "the moist column must stand";
   const Shape dry = runColumn(0.0, 2.0);
   EXPECT_GT(dry.front, 2 * L0);
   EXPECT_LT(dry.top, 0.8 * H0);
   const Shape saturated = runColumn(1.0, 2.0);
-  RecordProperty("dryTop", std::to_string(dry.top));
-  RecordProperty("saturatedTop", std::to_string(saturated.top));
+  RecordProperty("dryTop", test::figure(dry.top));
+  RecordProperty("saturatedTop", test::figure(saturated.top));
   EXPECT_LT(saturated.top, dry.top - 2 * dx) << "saturated sand must slump lower than dry";
   EXPECT_GT(saturated.front, dry.front) << "and spread further";
 }
@@ -323,8 +335,8 @@ TEST(Validation, RigidBlockSlidesAndKeepsItsShape) {
     centre1 += end[k] / double(n);
   }
   const double size = 0.04;
-  RecordProperty("worstDistanceChange", std::to_string(worst / size));
-  RecordProperty("slide", std::to_string(centre1[0] - centre0[0]));
+  RecordProperty("worstDistanceChange", test::figure(worst / size));
+  RecordProperty("slide", test::figure(centre1[0] - centre0[0]));
   EXPECT_LT(worst, 0.01 * size);
   // It moved and stopped: v^2 / (2 mu g) = 3.1 cm for Coulomb friction on the floor.
   EXPECT_GT(centre1[0] - centre0[0], 0.01);

@@ -174,8 +174,8 @@ TEST(Validation, SettledTankHoldsRhoGInEveryFrame) {
     worstSettled = std::max(worstSettled, std::abs(interiorGradientOverRhoG(settled) - 1));
     worstLattice = std::max(worstLattice, std::abs(interiorGradientOverRhoG(lattice) - 1));
   }
-  RecordProperty("worstSettled", std::to_string(worstSettled));
-  RecordProperty("worstLattice", std::to_string(worstLattice));
+  RecordProperty("worstSettled", test::figure(worstSettled));
+  RecordProperty("worstLattice", test::figure(worstLattice));
   EXPECT_LT(worstSettled, 0.03);
   EXPECT_GT(worstLattice, 0.03);  // the start that settling replaces
 }

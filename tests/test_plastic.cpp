@@ -105,7 +105,7 @@ TEST(Validation, DruckerPragerBlockStopsAtTheCoulombDistance) {
   ASSERT_EQ(w.particles.size(), n);
   const double slide = centre()[0] - centre0[0];
   const double coulomb = 0.6 * 0.6 / (2 * 0.6 * 9.81);
-  RecordProperty("slideOverCoulomb", std::to_string(slide / coulomb));
+  RecordProperty("slideOverCoulomb", test::figure(slide / coulomb));
   EXPECT_NEAR(slide / coulomb, 1.0, 0.2);
   double speed = 0;
   for (std::size_t i = 0; i < n; ++i) speed = std::max(speed, double(w.particles.velocity[i].norm()));
@@ -115,7 +115,7 @@ TEST(Validation, DruckerPragerBlockStopsAtTheCoulombDistance) {
   for (std::size_t a = 0; a < n; ++a)
     for (std::size_t b = a + 1; b < n; ++b)
       worst = std::max(worst, std::abs((end[a] - end[b]).norm() - (start[a] - start[b]).norm()));
-  RecordProperty("worstDistanceChange", std::to_string(worst / 0.04));
+  RecordProperty("worstDistanceChange", test::figure(worst / 0.04));
   EXPECT_LT(worst, 0.01 * 0.04);
 }
 
@@ -203,8 +203,8 @@ TEST(Validation, CohesiveColumnStandsBelowItsCriticalHeightAndFailsAbove) {
       const double high = columnTop(phi, c, 2 * Hc, dx, 1.0, 0.8);
       const std::string label = "phi " + std::to_string(int(phi)) + " H_c " + std::to_string(Hc) + " (c = " +
                                 std::to_string(c) + " Pa)";
-      RecordProperty("top_half_" + std::to_string(int(phi)) + "_" + std::to_string(int(100 * Hc)), std::to_string(low));
-      RecordProperty("top_two_" + std::to_string(int(phi)) + "_" + std::to_string(int(100 * Hc)), std::to_string(high));
+      RecordProperty("top_half_" + std::to_string(int(phi)) + "_" + std::to_string(int(100 * Hc)), test::figure(low));
+      RecordProperty("top_two_" + std::to_string(int(phi)) + "_" + std::to_string(int(100 * Hc)), test::figure(high));
       EXPECT_GT(low, 0.98) << label << ": 0.5 H_c must stand";
       EXPECT_LT(high, 0.8) << label << ": 2 H_c must lose more than 20 % within 1 s";
     }
@@ -236,8 +236,8 @@ TEST(Validation, DruckerPragerBedUnderAWaterColumnIsPushedNotThrown) {
       fastest = std::max(fastest, speed);
     }
   }
-  RecordProperty("sandFastest", std::to_string(sandFastest));
-  RecordProperty("waterFastest", std::to_string(waterFastest));
+  RecordProperty("sandFastest", test::figure(sandFastest));
+  RecordProperty("waterFastest", test::figure(waterFastest));
   for (std::size_t k = 0; k < w.materials.size(); ++k) {
     if (w.materials[k].isSand) {
       EXPECT_EQ(w.ledger.removedCount[k], 0u);

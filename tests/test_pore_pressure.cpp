@@ -56,7 +56,7 @@ TEST(Validation, PorePressureIsHydrostaticInASaturatedBed) {
       advanceTo(w, t);
       worst = std::max(worst, worstLayerDeviation(w, sandTopFace(w)));
     }
-    RecordProperty(std::string("worst_") + solver, std::to_string(worst));
+    RecordProperty(std::string("worst_") + solver, test::figure(worst));
     EXPECT_GT(w.porePressureReport.unknowns, 1000u) << solver;
     EXPECT_LT(worst, 0.05) << solver;
   }
@@ -81,7 +81,7 @@ TEST(Validation, PorePressureUnderWaterIsTheWaterColumns) {
     advanceTo(w, t);
     worst = std::max(worst, worstLayerDeviation(w, surface()));
   }
-  RecordProperty("worst", std::to_string(worst));
+  RecordProperty("worst", test::figure(worst));
   EXPECT_LT(worst, 0.05);
 }
 
@@ -98,8 +98,8 @@ TEST(Validation, SaturatedColumnSlumpsLowerThanTheDryOne) {
   };
   const double dry = finalTop({});
   const double saturated = finalTop({"bodies.0.saturation=1", "simulation.effectiveStress=\"terzaghi\""});
-  RecordProperty("dry", std::to_string(dry));
-  RecordProperty("saturated", std::to_string(saturated));
+  RecordProperty("dry", test::figure(dry));
+  RecordProperty("saturated", test::figure(saturated));
   // The top of one run moves by 1-3 % with rounding (docs/model.md); the
   // pore pressure halves the friction's normal stress.
   EXPECT_LT(saturated, 0.9 * dry);
@@ -158,7 +158,7 @@ TEST(PorePressure, ADrainingFloorDrainsTheBedAndBooksTheWater) {
   const double conductivity =
       w.materials[sand].permeability * w.params.waterDensity * w.params.gravity.norm() / w.params.waterViscosity;
   const double darcy = w.params.waterDensity * area * conductivity * (length + pond) / length * 0.1;
-  RecordProperty("drained_over_darcy", std::to_string(w.ledger.drainedWater / darcy));
+  RecordProperty("drained_over_darcy", test::figure(w.ledger.drainedWater / darcy));
   EXPECT_NEAR(w.ledger.drainedWater / darcy, 1, 0.10);
   double bottom = 0;
   int count = 0;
@@ -197,7 +197,7 @@ TEST(Validation, PermeameterFlowsAtDarcysRate) {
   const double flux = (w.ledger.drainedWater - drained0) / (rhoW * area * 0.4);
   const double depth = 0.5 * (free0 + freeWater()) / (rhoW * area);
   const double darcy = conductivity * (length + depth) / length;
-  RecordProperty("flux_over_darcy", std::to_string(flux / darcy));
+  RecordProperty("flux_over_darcy", test::figure(flux / darcy));
   std::printf("permeameter: q = %.4g m/s, Darcy %.4g m/s (pond %.4f m), ratio %.3f\n", flux, darcy, depth, flux / darcy);
   EXPECT_NEAR(flux / darcy, 1, 0.10);
 }

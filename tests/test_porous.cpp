@@ -64,7 +64,7 @@ TEST(Validation, WettingFrontAdvancesAsSqrtT) {
     stl += logT[k] * logL[k];
   }
   const double exponent = (n * stl - st * sl) / (n * stt - st * st);
-  RecordProperty("exponent", std::to_string(exponent));
+  RecordProperty("exponent", test::figure(exponent));
   std::printf("wetting front: L ~ t^%.3f, L(1.6 s) = %.1f mm\n", exponent, 1e3 * std::exp(logL.back()));
   EXPECT_NEAR(exponent, 0.5, 0.05);
 }
@@ -138,7 +138,7 @@ TEST(Validation, AbsorptionSpeedSoaksTheSameAtAnySpacing) {
     return stored;
   };
   const double coarse = storedAfter(0.005), fine = storedAfter(0.0025);
-  RecordProperty("ratio", std::to_string(fine / coarse));
+  RecordProperty("ratio", test::figure(fine / coarse));
   std::printf("stored after 0.1 s: %.4g kg at dx = 5 mm, %.4g kg at 2.5 mm (ratio %.3f)\n", coarse, fine,
               fine / coarse);
   EXPECT_GT(coarse, 0.02 * 0.08);  // it soaks at all: over 2 % of the 0.08 kg block
@@ -240,7 +240,7 @@ TEST(Validation, OversaturatedSandEmitsWaterConservingMass) {
       ++sand;
     }
   meanSaturation /= double(sand);
-  RecordProperty("meanSaturation", std::to_string(meanSaturation));
+  RecordProperty("meanSaturation", test::figure(meanSaturation));
   EXPECT_LT(meanSaturation, 1.2);
   EXPECT_GT(meanSaturation, 0.95) << "emission takes only water above S = 1";
   EXPECT_EQ(w.ledger.removedCount[0] + w.ledger.removedCount[1], 0u);
@@ -363,6 +363,6 @@ TEST(Drag, ConservesMomentumAndIsTheSameWithOneAndTwoThreads) {
   for (std::size_t i = 0; i < ps.size(); ++i)
     if (!w.materials[ps.material[i]].isSand && scratch.weightSum[i] > 0)
       exchanged += double(scratch.momentumChange[i].norm());
-  RecordProperty("exchanged", std::to_string(exchanged / scale));
+  RecordProperty("exchanged", test::figure(exchanged / scale));
   EXPECT_GT(exchanged, 1e-3 * scale);
 }

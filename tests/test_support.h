@@ -16,6 +16,15 @@
 
 namespace silt::test {
 
+// A measured figure for RecordProperty, in six significant digits (std::to_string
+// prints six decimals, so a kinetic energy of 3e-7 J reads 0.000000).
+inline std::string figure(double value) {
+  std::ostringstream out;
+  out.precision(6);
+  out << value;
+  return out.str();
+}
+
 inline std::string sourcePath(const std::string& relative) { return std::string(SILT_SOURCE_DIR) + "/" + relative; }
 
 // SILT_TEST_SET="path=value;path=value" is applied before each test's own

@@ -169,8 +169,8 @@ TEST(Viscosity, FreeWaterNextToMudKeepsItsOwnViscosity) {
   };
   const double overMud = bottomLayerDrag(R"({"type":"sand","density":1600,"mudViscosity":5})", true);
   const double overWater = bottomLayerDrag(R"({"type":"fluid","density":1000})", false);
-  RecordProperty("dragOverMud", std::to_string(overMud));
-  RecordProperty("dragOverWater", std::to_string(overWater));
+  RecordProperty("dragOverMud", test::figure(overMud));
+  RecordProperty("dragOverWater", test::figure(overWater));
   EXPECT_GT(overWater, 0);
   EXPECT_NEAR(overMud / overWater, 1.0, 0.1);
 }
