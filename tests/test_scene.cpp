@@ -92,7 +92,9 @@ TEST(ShippedScenes, EveryOneBuildsAndSteps) {
     const std::string name = entry.path().filename().string();
     SCOPED_TRACE(name);
     EXPECT_NE(docText.str().find("`" + name + "`"), std::string::npos) << "docs/scenes.md must describe it";
-    World w = test::loadWorld("scenes/" + name, {"simulation.particleSpacing=0.01"});
+    // Each scene settles for 0.02 s (simulation.settleTime; the tank's 1.5 s is shortened): the
+    // settling is stepped for every scene, not waited for.
+    World w = test::loadWorld("scenes/" + name, {"simulation.particleSpacing=0.01", "simulation.settleTime=0.02"});
     EXPECT_TRUE(w.particles.size() > 0 || !w.emitters.empty());
     const double t = 0.01;
     EXPECT_NO_THROW(advanceTo(w, t));
