@@ -9,7 +9,8 @@ docs/validation.md:
   - the interior pressure gradient, a least-squares line of p against
     height over the particles two kernel supports (4 dx) from the walls,
     the floor and the surface, is within 3 % of rho_0 g.
-Prints one line per frame and exits 0 when every frame holds, 1 otherwise.
+Prints one line per frame and exits 0 when every frame holds, 1 otherwise,
+and 2 (with the scene's error) for an override the scene refuses.
 
     PYTHONPATH=build/python python3 tools/tank_at_rest.py                  # WCSPH
     PYTHONPATH=build/python python3 tools/tank_at_rest.py --set 'simulation.pressureSolver="dfsph"' \\
@@ -67,14 +68,19 @@ def main(argv=None):
             overrides[path] = json.loads(value)
         except json.JSONDecodeError:
             parser.error(f"--set {item}: the value is not JSON (a string needs quotes: '\"dfsph\"')")
-    scene = json.loads(silt.load_scene(SCENE, overrides=overrides).to_json())
+    try:
+        loaded = silt.load_scene(SCENE, overrides=overrides)
+    except silt.SceneError as error:  # the file, the JSON path, what was found and what is allowed
+        print(error, file=sys.stderr)
+        return 2
+    scene = json.loads(loaded.to_json())
     box = scene["boundaries"][0]["box"]
     material = next(iter(scene["materials"].values()))
     spacing = scene["simulation"]["particleSpacing"]
     margin = 4 * spacing  # two kernel supports (the support radius is 2 dx, docs/model.md)
     g = float(np.linalg.norm(scene["simulation"]["gravity"]))
 
-    sim = silt.Simulation(silt.load_scene(SCENE, overrides=overrides), threads=args.threads)
+    sim = silt.Simulation(loaded, threads=args.threads)
     worst_speed, worst_gradient, frames = 0.0, 0.0, 0
     print(f"{'t (s)':>6} {'RMS speed (mm/s)':>17} {'gradient / rho g':>17}")
     for frame in range(sim.frame_count):

@@ -48,3 +48,9 @@ def test_a_short_coarse_run_prints_every_frame_and_fails_the_gate(capsys):
     assert rc == 1
     assert out.count("\n") == 1 + 3 + 1  # header, frames 0.10, 0.15, 0.20, summary
     assert "FAILS" in out and "3 frames from t = 0.1 s" in out
+
+
+def test_an_override_the_scene_refuses_exits_2_naming_the_key(capsys):
+    rc = tank.main(["--set", "simulation.particleSpacing=-1"])
+    assert rc == 2
+    assert "particleSpacing" in capsys.readouterr().err
