@@ -316,6 +316,23 @@ TEST(Bench, DefaultShotWritesWhatARunWrites) {
   EXPECT_TRUE(result["stageSeconds"].contains("output"));
   EXPECT_EQ(result["stepsBoundBy"]["pressure"].get<int>() + result["stepsBoundBy"]["frame"].get<int>(),
             result["steps"].get<int>());  // WCSPH: the acoustic CFL, or landing on the frame
+  // WCSPH and water alone: no iterative solve ran.
+  for (const char* key : {"densityIterations", "divergenceIterations", "viscosityIterations", "granularIterations",
+                          "porePressureIterations"})
+    EXPECT_EQ(result[key].get<int>(), 0) << key;
+  EXPECT_NE(r.output.find("iterations: 0 density, 0 divergence, 0 viscosity, 0 granular, 0 pore pressure"),
+            std::string::npos)
+      << r.output;
+
+  // DFSPH: each step runs at least one divergence-free and two constant-density iterations.
+  const std::filesystem::path dfsphJson = test::freshDir("bench_shot_dfsph_json");
+  const test::CommandResult d = test::runSilt(
+      "bench --particles 1000 --threads 1 --segment 0.04 --set simulation.pressureSolver='\"dfsph\"' --json " +
+      dfsphJson.string());
+  ASSERT_EQ(d.exitCode, 0) << d.output;
+  const OrderedJson dfsph = OrderedJson::parse(test::readBytes(dfsphJson))[0];
+  EXPECT_GE(dfsph["divergenceIterations"].get<int>(), dfsph["steps"].get<int>());
+  EXPECT_GE(dfsph["densityIterations"].get<int>(), 2 * dfsph["steps"].get<int>());
 
   const test::CommandResult tooShort = test::runSilt("bench --particles 1000 --threads 1 --segment 0.01");
   EXPECT_EQ(tooShort.exitCode, 2) << tooShort.output;

@@ -100,6 +100,8 @@ nlohmann::ordered_json benchSegment(const Scene& base, const BenchOptions& optio
   const std::uint64_t stepsBefore = world.steps;
   const auto boundBefore = world.stepsBoundBy;
   const std::uint64_t viscosityBefore = world.viscosityIterations, densityBefore = world.densityIterations;
+  const std::uint64_t divergenceBefore = world.divergenceIterations, granularBefore = world.granularIterations;
+  const std::uint64_t porePressureBefore = world.porePressureIterations;
   const std::size_t particlesBefore = world.particles.size();
 
   const bool temporary = options.outputDir.empty();
@@ -135,9 +137,14 @@ nlohmann::ordered_json benchSegment(const Scene& base, const BenchOptions& optio
     if (count > 0) bound += (bound.empty() ? "" : ", ") + std::string(kStepLimitNames[k]) + " " + std::to_string(count);
   }
   std::printf("  stages: %s\n", describeStages(world.stages).c_str());
-  std::printf("  steps bound by: %s; %llu density, %llu viscosity iterations\n", bound.c_str(),
-              (unsigned long long)(world.densityIterations - densityBefore),
-              (unsigned long long)(world.viscosityIterations - viscosityBefore));
+  // Every iterative solver's count, so that a profile shows which solve a step's time went to.
+  std::printf("  steps bound by: %s; iterations: %llu density, %llu divergence, %llu viscosity, %llu granular, %llu "
+              "pore pressure\n",
+              bound.c_str(), (unsigned long long)(world.densityIterations - densityBefore),
+              (unsigned long long)(world.divergenceIterations - divergenceBefore),
+              (unsigned long long)(world.viscosityIterations - viscosityBefore),
+              (unsigned long long)(world.granularIterations - granularBefore),
+              (unsigned long long)(world.porePressureIterations - porePressureBefore));
   nlohmann::ordered_json stages = stageSeconds(t);
   stages["output"] = output;
   return {{"scene", scene.file},
@@ -151,7 +158,10 @@ nlohmann::ordered_json benchSegment(const Scene& base, const BenchOptions& optio
           {"particleStepsPerSecond", rate},
           {"stepsBoundBy", boundBy},
           {"densityIterations", world.densityIterations - densityBefore},
+          {"divergenceIterations", world.divergenceIterations - divergenceBefore},
           {"viscosityIterations", world.viscosityIterations - viscosityBefore},
+          {"granularIterations", world.granularIterations - granularBefore},
+          {"porePressureIterations", world.porePressureIterations - porePressureBefore},
           {"stageSeconds", stages}};
 }
 
