@@ -334,6 +334,16 @@ TEST(Bench, DefaultShotWritesWhatARunWrites) {
   EXPECT_GE(dfsph["divergenceIterations"].get<int>(), dfsph["steps"].get<int>());
   EXPECT_GE(dfsph["densityIterations"].get<int>(), 2 * dfsph["steps"].get<int>());
 
+  // The Drucker-Prager stress solve and the pore pressure of a saturated bed: at least one iteration each per step.
+  const std::filesystem::path bedJson = test::freshDir("bench_shot_bed_json");
+  const test::CommandResult b = test::runSilt("bench --scene " + test::sourcePath("tests/data/saturated_bed.json") +
+                                              " --set materials.sand.granularModel='\"druckerPrager\"' --threads 1"
+                                              " --segment 0.05 --json " + bedJson.string());
+  ASSERT_EQ(b.exitCode, 0) << b.output;
+  const OrderedJson bed = OrderedJson::parse(test::readBytes(bedJson))[0];
+  EXPECT_GE(bed["granularIterations"].get<int>(), bed["steps"].get<int>());
+  EXPECT_GE(bed["porePressureIterations"].get<int>(), 1);
+
   const test::CommandResult tooShort = test::runSilt("bench --particles 1000 --threads 1 --segment 0.01");
   EXPECT_EQ(tooShort.exitCode, 2) << tooShort.output;
   EXPECT_NE(tooShort.output.find("holds no frame time"), std::string::npos) << tooShort.output;

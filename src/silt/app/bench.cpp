@@ -85,6 +85,20 @@ StageTimes since(const StageTimes& now, const StageTimes& before) {
   return d;
 }
 
+// The iterations of every iterative solve, summed over the steps so far.
+struct SolverIterations {
+  std::uint64_t density = 0, divergence = 0, viscosity = 0, granular = 0, porePressure = 0;
+  SolverIterations operator-(const SolverIterations& before) const {
+    return {density - before.density, divergence - before.divergence, viscosity - before.viscosity,
+            granular - before.granular, porePressure - before.porePressure};
+  }
+};
+
+SolverIterations solverIterations(const World& world) {
+  return {world.densityIterations, world.divergenceIterations, world.viscosityIterations, world.granularIterations,
+          world.porePressureIterations};
+}
+
 // One timed segment of a real run: Simulation::run writes its frames,
 // stats.jsonl and checkpoints into dir, as `silt run` does.
 nlohmann::ordered_json benchSegment(const Scene& base, const BenchOptions& options, int threads) {
@@ -99,9 +113,7 @@ nlohmann::ordered_json benchSegment(const Scene& base, const BenchOptions& optio
   const StageTimes timesBefore = world.times;
   const std::uint64_t stepsBefore = world.steps;
   const auto boundBefore = world.stepsBoundBy;
-  const std::uint64_t viscosityBefore = world.viscosityIterations, densityBefore = world.densityIterations;
-  const std::uint64_t divergenceBefore = world.divergenceIterations, granularBefore = world.granularIterations;
-  const std::uint64_t porePressureBefore = world.porePressureIterations;
+  const SolverIterations iterationsBefore = solverIterations(world);
   const std::size_t particlesBefore = world.particles.size();
 
   const bool temporary = options.outputDir.empty();
@@ -137,14 +149,13 @@ nlohmann::ordered_json benchSegment(const Scene& base, const BenchOptions& optio
     if (count > 0) bound += (bound.empty() ? "" : ", ") + std::string(kStepLimitNames[k]) + " " + std::to_string(count);
   }
   std::printf("  stages: %s\n", describeStages(world.stages).c_str());
-  // Every iterative solver's count, so that a profile shows which solve a step's time went to.
+  // Every iterative solve's count, so that a profile shows which solve a step's time went to.
+  const SolverIterations iterations = solverIterations(world) - iterationsBefore;
   std::printf("  steps bound by: %s; iterations: %llu density, %llu divergence, %llu viscosity, %llu granular, %llu "
               "pore pressure\n",
-              bound.c_str(), (unsigned long long)(world.densityIterations - densityBefore),
-              (unsigned long long)(world.divergenceIterations - divergenceBefore),
-              (unsigned long long)(world.viscosityIterations - viscosityBefore),
-              (unsigned long long)(world.granularIterations - granularBefore),
-              (unsigned long long)(world.porePressureIterations - porePressureBefore));
+              bound.c_str(), (unsigned long long)iterations.density, (unsigned long long)iterations.divergence,
+              (unsigned long long)iterations.viscosity, (unsigned long long)iterations.granular,
+              (unsigned long long)iterations.porePressure);
   nlohmann::ordered_json stages = stageSeconds(t);
   stages["output"] = output;
   return {{"scene", scene.file},
@@ -157,11 +168,11 @@ nlohmann::ordered_json benchSegment(const Scene& base, const BenchOptions& optio
           {"secondsPerFrame", perFrame},
           {"particleStepsPerSecond", rate},
           {"stepsBoundBy", boundBy},
-          {"densityIterations", world.densityIterations - densityBefore},
-          {"divergenceIterations", world.divergenceIterations - divergenceBefore},
-          {"viscosityIterations", world.viscosityIterations - viscosityBefore},
-          {"granularIterations", world.granularIterations - granularBefore},
-          {"porePressureIterations", world.porePressureIterations - porePressureBefore},
+          {"densityIterations", iterations.density},
+          {"divergenceIterations", iterations.divergence},
+          {"viscosityIterations", iterations.viscosity},
+          {"granularIterations", iterations.granular},
+          {"porePressureIterations", iterations.porePressure},
           {"stageSeconds", stages}};
 }
 
