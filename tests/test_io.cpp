@@ -334,7 +334,8 @@ TEST(Bench, DefaultShotWritesWhatARunWrites) {
   EXPECT_GE(dfsph["divergenceIterations"].get<int>(), dfsph["steps"].get<int>());
   EXPECT_GE(dfsph["densityIterations"].get<int>(), 2 * dfsph["steps"].get<int>());
 
-  // The Drucker-Prager stress solve and the pore pressure of a saturated bed: at least one iteration each per step.
+  // A saturated bed: the Drucker-Prager stress solve iterates at least once per step; the pore-pressure solve,
+  // warm-started, may converge in none at rest, but not in every step of the bed's first 0.05 s.
   const std::filesystem::path bedJson = test::freshDir("bench_shot_bed_json");
   const test::CommandResult b = test::runSilt("bench --scene " + test::sourcePath("tests/data/saturated_bed.json") +
                                               " --set materials.sand.granularModel='\"druckerPrager\"' --threads 1"
