@@ -30,11 +30,16 @@ void addPressureVelocity(const FluidSystem& s, const PairGradients& g, const std
     const Real fi = g.fraction[i];
     const Real qi = q[i];
     Vec3 force = Vec3::Zero();
-    for (std::uint32_t k = s.neighbours.begin(i); k < s.neighbours.end(i); ++k) {
-      const std::uint32_t j = s.neighbours.index[k];
-      const Real qSum = qi + q[j];
-      if (qSum == 0) continue;  // the particle itself has a zero gradient
-      force -= std::min(fi, g.fraction[j]) * qSum * g.fluid[k];
+    // The particle's own slot has a zero gradient, so it adds nothing.
+    if (g.uniform[i]) {  // every f_ij is f_i: one product per particle, not per pair
+      for (std::uint32_t k = s.neighbours.begin(i); k < s.neighbours.end(i); ++k)
+        force -= (qi + q[s.neighbours.index[k]]) * g.fluid[k];
+      force *= fi;
+    } else {
+      for (std::uint32_t k = s.neighbours.begin(i); k < s.neighbours.end(i); ++k) {
+        const std::uint32_t j = s.neighbours.index[k];
+        force -= std::min(fi, g.fraction[j]) * (qi + q[j]) * g.fluid[k];
+      }
     }
     const Real rho0 = g.restDensity[i];
     const Real wallScale = (m[i] / rho0) * (m[i] / rho0);  // p_b -> q_b
@@ -71,19 +76,43 @@ void averageOverWallNeighbours(const FluidSystem& s, Value&& weighted, std::vect
   }
 }
 
-// The wall pressure that the fluid pressure q gives, Adami 2012 eq. 27 without
-// its gravity term (which wallHydrostaticPressure holds): p_b = sum_f p_f W_bf /
-// sum_f W_bf with p_f = q_f delta_f^2. Linear in q, so that an iteration's
-// increment of q gives the increment of p_b.
-void extrapolateWallPressure(const FluidSystem& s, const std::vector<Real>& q, std::vector<Real>& wallPressure) {
+// The weights of the wall pressure that the fluid pressure q gives, Adami
+// 2012 eq. 27 without its gravity term (which wallHydrostaticPressure holds):
+// p_b = sum_f p_f W_bf / sum_f W_bf with p_f = q_f delta_f^2, so per
+// boundary-to-fluid slot W_bf delta_f^2 / sum_f W_bf. Set once per step (the
+// positions and densities do not change within it), read by every iteration.
+void wallPressureWeights(const FluidSystem& s, std::vector<Real>& weights) {
   const ParticleStore& ps = s.particles;
-  averageOverWallNeighbours(
-      s,
-      [&](std::uint32_t f, const Vec3&, Real w) {
-        const Real delta = ps.density[f] / ps.mass[f];
-        return w * q[f] * delta * delta;
-      },
-      wallPressure);
+  const std::size_t nb = s.boundary.size();
+  weights.resize(s.boundaryToFluid.index.size());
+#pragma omp parallel for schedule(static)
+  for (std::size_t b = 0; b < nb; ++b) {
+    Real weight = 0;
+    for (std::uint32_t k = s.boundaryToFluid.begin(b); k < s.boundaryToFluid.end(b); ++k) {
+      const std::uint32_t f = s.boundaryToFluid.index[k];
+      const Real w = s.kernel.value((s.boundary.position[b] - ps.position[f]).norm());
+      const Real delta = ps.density[f] / ps.mass[f];
+      weights[k] = w * delta * delta;
+      weight += w;
+    }
+    const Real inverse = weight > 0 ? Real(1) / weight : Real(0);
+    for (std::uint32_t k = s.boundaryToFluid.begin(b); k < s.boundaryToFluid.end(b); ++k) weights[k] *= inverse;
+  }
+}
+
+// p_b from q with those weights. Linear in q, so that an iteration's
+// increment of q gives the increment of p_b.
+void extrapolateWallPressure(const FluidSystem& s, const std::vector<Real>& weights, const std::vector<Real>& q,
+                             std::vector<Real>& wallPressure) {
+  const std::size_t nb = s.boundary.size();
+  wallPressure.resize(nb);
+#pragma omp parallel for schedule(static)
+  for (std::size_t b = 0; b < nb; ++b) {
+    Real sum = 0;
+    for (std::uint32_t k = s.boundaryToFluid.begin(b); k < s.boundaryToFluid.end(b); ++k)
+      sum += weights[k] * q[s.boundaryToFluid.index[k]];
+    wallPressure[b] = sum;
+  }
 }
 
 // Adami's gravity term, g . sum_f rho_f (x_b - x_f) W_bf / sum_f W_bf, at
@@ -103,11 +132,8 @@ inline Real densityRate(const FluidSystem& s, const PairGradients& g, std::size_
   const ParticleStore& ps = s.particles;
   const Vec3 vi = v[i];
   Real fluid = 0;
-  for (std::uint32_t k = s.neighbours.begin(i); k < s.neighbours.end(i); ++k) {
-    const std::uint32_t j = s.neighbours.index[k];
-    if (j == i) continue;
-    fluid += (vi - v[j]).dot(g.fluid[k]);
-  }
+  for (std::uint32_t k = s.neighbours.begin(i); k < s.neighbours.end(i); ++k)
+    fluid += (vi - v[s.neighbours.index[k]]).dot(g.fluid[k]);  // the own slot's gradient is zero
   Real wall = 0;
   for (std::uint32_t k = s.boundaryNeighbours.begin(i); k < s.boundaryNeighbours.end(i); ++k) {
     const std::uint32_t b = s.boundaryNeighbours.index[k];
@@ -124,9 +150,10 @@ Real DfsphSolver::timeStepLimit(Real smoothingLength, Real cfl, Real maxSpeed) c
 
 void DfsphSolver::computeDensity(FluidSystem& s, Real dt, PressureSolveReport& report) {
   ParticleStore& ps = s.particles;
-  silt::computeDensity(ps, s.neighbours, s.boundary, s.boundaryNeighbours, s.kernel, s.materials);
 
-  // D_i (BK17 eq. 8 in this form) and the bulk flags, at this step's positions.
+  // rho_i (the sums of fluid/density.h, term by term in the same order, so
+  // the same bits), D_i (BK17 eq. 8 in this form) and the bulk flags, at this
+  // step's positions: one pass over the pairs for the kernel and its gradient.
   const std::size_t n = ps.size();
   inverseDiagonal_.resize(n);
   bulk_.resize(n);
@@ -134,6 +161,7 @@ void DfsphSolver::computeDensity(FluidSystem& s, Real dt, PressureSolveReport& r
   gradients_.wall.resize(s.boundaryNeighbours.index.size());
   gradients_.fraction.resize(n);
   gradients_.restDensity.resize(n);
+  gradients_.uniform.resize(n);
   const Vec3* x = ps.position.data();
   const Real* m = ps.mass.data();
   const MaterialIndex* mat = ps.material.data();
@@ -144,32 +172,41 @@ void DfsphSolver::computeDensity(FluidSystem& s, Real dt, PressureSolveReport& r
   }
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < n; ++i) {
-    const MaterialParams& mi = s.materials[mat[i]];
     const Real fi = gradients_.fraction[i];
     Vec3 fluidSum = Vec3::Zero(), fluidSumWeighted = Vec3::Zero();
     Real squares = 0;
+    Real numberDensity = 0;  // sum_j W_ij, self included
+    bool uniform = true;     // f_j >= f_i for every neighbour: f_ij = f_i
     for (std::uint32_t k = s.neighbours.begin(i); k < s.neighbours.end(i); ++k) {
       const std::uint32_t j = s.neighbours.index[k];
+      const Vec3 xij = x[i] - x[j];
+      const Real r = xij.norm();
+      numberDensity += s.kernel.value(r);
       if (j == i) {
         gradients_.fluid[k] = Vec3::Zero();
         continue;
       }
-      const Vec3 xij = x[i] - x[j];
-      const Vec3 gradW = s.kernel.gradient(xij, xij.norm());
+      const Vec3 gradW = s.kernel.gradient(xij, r);
       gradients_.fluid[k] = gradW;
+      uniform = uniform && gradients_.fraction[j] >= fi;
       const Real fij = std::min(fi, gradients_.fraction[j]);
       fluidSum += gradW;
       fluidSumWeighted += fij * gradW;
       squares += (m[i] / m[j]) * fij * gradW.squaredNorm();
     }
     Vec3 wall = Vec3::Zero();
+    Real boundaryVolume = 0;  // sum_b V_b W_ib
     for (std::uint32_t k = s.boundaryNeighbours.begin(i); k < s.boundaryNeighbours.end(i); ++k) {
       const std::uint32_t b = s.boundaryNeighbours.index[k];
       const Vec3 xib = x[i] - s.boundary.position[b];
-      gradients_.wall[k] = s.kernel.gradient(xib, xib.norm());
+      const Real r = xib.norm();
+      boundaryVolume += s.boundary.volume[b] * s.kernel.value(r);
+      gradients_.wall[k] = s.kernel.gradient(xib, r);
       wall += s.boundary.volume[b] * gradients_.wall[k];
     }
-    wall *= particleRestDensity(mi, m[i]) / m[i];
+    ps.density[i] = m[i] * numberDensity + gradients_.restDensity[i] * boundaryVolume;
+    gradients_.uniform[i] = uniform;
+    wall *= gradients_.restDensity[i] / m[i];
     // The wall pressure's share of q_i (through p_b) is left to the iterations.
     const Real diagonal = (fluidSumWeighted + fi * wall).dot(fluidSum + wall) + squares;
     inverseDiagonal_[i] = diagonal > 0 ? Real(1) / diagonal : Real(0);
@@ -177,6 +214,8 @@ void DfsphSolver::computeDensity(FluidSystem& s, Real dt, PressureSolveReport& r
         (s.neighbours.end(i) - s.neighbours.begin(i) - 1) + (s.boundaryNeighbours.end(i) - s.boundaryNeighbours.begin(i));
     bulk_[i] = count >= kMinBulkNeighbours;
   }
+
+  wallPressureWeights(s, wallWeights_);
 
   if (dt <= 0) return;
   // The divergence-free solve on the velocities as they are (BK17 alg. 2),
@@ -268,7 +307,7 @@ int DfsphSolver::solve(FluidSystem& s, Real dt, bool densitySolve, std::vector<V
     const Real delta = ps.density[i] / ps.mass[i];
     total[i] = s0 > 0 ? Real(0.5) * std::max(Real(0), last[i]) / (delta * delta) : Real(0);
   }
-  extrapolateWallPressure(s, total, wallPressure_);
+  extrapolateWallPressure(s, wallWeights_, total, wallPressure_);
   addPressureVelocity(s, gradients_, total, wallPressure_, dt, velocity);
 
   const double tolerance = densitySolve ? settings_.densityTolerance : settings_.divergenceTolerance;
@@ -288,7 +327,7 @@ int DfsphSolver::solve(FluidSystem& s, Real dt, bool densitySolve, std::vector<V
       increment_[i] = updated - total[i];
       total[i] = updated;
     }
-    extrapolateWallPressure(s, increment_, wallPressure_);
+    extrapolateWallPressure(s, wallWeights_, increment_, wallPressure_);
     addPressureVelocity(s, gradients_, increment_, wallPressure_, dt, velocity);
     ++iterations;
   }

@@ -52,6 +52,7 @@ struct PairGradients {
   std::vector<Vec3> wall;   // grad W_ib per wall slot
   std::vector<Real> fraction;  // f_i per particle (massFraction), for the pair weights min(f_i, f_j)
   std::vector<Real> restDensity;  // rho_0,i per particle
+  std::vector<char> uniform;      // 1 where f_j >= f_i for every neighbour j, so f_ij = f_i
 };
 
 class DfsphSolver final : public PressureSolver {
@@ -86,6 +87,7 @@ class DfsphSolver final : public PressureSolver {
   std::vector<Real> clampOffset_;  // c_i: lifts an expanded particle's source to 0
   std::vector<double> partial_;
   std::vector<Real> wallPressure_, zero_;  // per wall sample, Pa; zeros for the q-free wall term
+  std::vector<Real> wallWeights_;  // per boundary-to-fluid slot, q_f -> p_b (wallPressureWeights)
   std::vector<Vec3> predictedVelocity_;
   PairGradients gradients_;
 };
