@@ -186,15 +186,30 @@ double diffuseStoredWater(ParticleStore& particles, const NeighbourLists& neighb
   return orderedSum(n, scratch.partial, [&](std::size_t i) { return scratch.drained[i]; });
 }
 
-Real porousTimeStepLimit(const std::vector<MaterialParams>& materials, const DarcyParams& params) {
+Real porousTimeStepLimit(const std::vector<MaterialParams>& materials, const DarcyParams& params,
+                         Real maxSaturation) {
   Real limit = std::numeric_limits<Real>::infinity();
+  // The flux's largest response to a donor's own saturation: d/dS_i [k_r(S_i) Phi(S_i)] with k_r = min(1, S),
+  // at most 2 S k_p below full pores (a front into dry sand, S_j = 0), k_p + k_o above them.
+  const Real relative = std::min(Real(1), Real(2) * std::max(Real(0), maxSaturation));
   for (const auto& m : materials) {
-    const Real stiffness = m.capillaryPressure + m.oversaturationPressure;  // the oversaturated branch is stiffer
-    if (!m.isSand || stiffness <= 0) continue;
+    if (!m.isSand) continue;
+    const Real stiffness =
+        relative * m.capillaryPressure + (maxSaturation > Real(1) ? m.oversaturationPressure : Real(0));
+    if (stiffness <= 0) continue;
     const Real diffusivity = m.permeability * stiffness / (params.waterViscosity * m.porosity);
     limit = std::min(limit, Real(0.5) * params.smoothingLength * params.smoothingLength / (3 * diffusivity));
   }
   return limit;
+}
+
+Real maxSandSaturation(const ParticleStore& particles, const std::vector<MaterialParams>& materials) {
+  const std::size_t n = particles.size();
+  Real largest = 0;
+#pragma omp parallel for schedule(static) reduction(max : largest)
+  for (std::size_t i = 0; i < n; ++i)
+    if (materials[particles.material[i]].isSand) largest = std::max(largest, particles.saturation[i]);
+  return largest;
 }
 
 }  // namespace silt

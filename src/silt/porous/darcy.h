@@ -59,9 +59,15 @@ double diffuseStoredWater(ParticleStore& particles, const NeighbourLists& neighb
 void updateMaterialLaws(ParticleStore& particles, const std::vector<MaterialParams>& materials, Real waterDensity,
                         Real bulkVolume);
 
-// The largest stable porous time step, 0.5 h^2 / (3 D), D = K (k_p + k_o) / (mu_w phi);
-// infinity without sand.
-Real porousTimeStepLimit(const std::vector<MaterialParams>& materials, const DarcyParams& params);
+// The largest stable porous time step while no sand is wetter than
+// maxSaturation: 0.5 h^2 / (3 D), D = K k / (mu_w phi), k the flux's largest
+// response to the donor's own saturation, min(1, 2 S_max) k_p, plus k_o once
+// a pore is over full; infinity without sand or with dry sand only.
+Real porousTimeStepLimit(const std::vector<MaterialParams>& materials, const DarcyParams& params,
+                         Real maxSaturation);
+
+// The largest saturation of any sand particle (0 without sand).
+Real maxSandSaturation(const ParticleStore& particles, const std::vector<MaterialParams>& materials);
 
 // How many equal substeps of a step dt keep each under the limit (at least 1).
 inline int porousSubsteps(Real dt, Real limit) {

@@ -103,13 +103,22 @@ class DarcyFlowStage final : public Stage {
   void run(World& world, Real dt) override {
     ParticleStore& ps = world.particles;
     const SimulationParams& p = world.params;
-    const int substeps = porousSubsteps(dt, porousTimeStepLimit(world.materials, darcyParams(p)));
     startDarcyStep(ps.size(), world.porous);
-    for (int k = 0; k < substeps; ++k) {
+    // Each substep's limit follows the wettest pore at its start: dry and
+    // moist sand diffuse slower than full pores, over-full ones faster.
+    Real remaining = dt;
+    int substeps = 0;
+    while (remaining > 0) {
+      const Real limit =
+          porousTimeStepLimit(world.materials, darcyParams(p), maxSandSaturation(ps, world.materials));
+      const int left = porousSubsteps(remaining, limit);
+      const Real substep = left == 1 ? remaining : remaining / Real(left);
       world.ledger.drainedWater +=
           diffuseStoredWater(ps, world.fluidNeighbours, world.boundary, world.boundaryNeighbours, world.kernel,
-                             world.materials, darcyParams(p), dt / Real(substeps), world.porous);
+                             world.materials, darcyParams(p), substep, world.porous);
       updateMaterialLaws(ps, world.materials, p.waterDensity, p.bulkVolume);
+      remaining = left == 1 ? Real(0) : remaining - substep;
+      ++substeps;
     }
     world.lastPorousSubsteps = substeps;
   }
