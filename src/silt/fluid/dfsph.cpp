@@ -281,8 +281,10 @@ Real DfsphSolver::source(const FluidSystem& s, std::size_t i, Real dt, bool dens
 // q_i <- max(0, q_i + omega r_i / (dt^2 D_i)). omega = 1/2 keeps the mode that
 // alternates from particle to particle from growing (its eigenvalue of
 // D^-1 A is near 2), and the projection lets a pressure that overshot come
-// down again, where adding only left it as noise. Until the mean max(0, r_i)
-// over rho_0 is under the tolerance.
+// down again, where adding only left it as noise. Until the mean residual of
+// the projected system (|r_i| where q_i > 0, max(0, r_i) where q_i = 0) over
+// rho_0 is under the tolerance. With "pressureAcceleration": "chebyshev" the
+// Jacobi updates are Chebyshev-accelerated.
 int DfsphSolver::solve(FluidSystem& s, Real dt, bool densitySolve, std::vector<Vec3>& velocity, double& error) {
   ParticleStore& ps = s.particles;
   const std::size_t n = ps.size();
@@ -313,19 +315,47 @@ int DfsphSolver::solve(FluidSystem& s, Real dt, bool densitySolve, std::vector<V
   const double tolerance = densitySolve ? settings_.densityTolerance : settings_.divergenceTolerance;
   const int minIterations = densitySolve ? 2 : 1;
   int iterations = 0;
+  // Chebyshev semi-iteration (Golub & Varga 1961, in the form of Wang 2015 eq. 12):
+  // q_k+1 = omega_k+1 (q^_k+1 - q_k-1) + q_k-1, q^ the relaxed Jacobi update,
+  // omega_1 = 1, omega_2 = 2 / (2 - rho^2), omega_k+1 = 4 / (4 - rho^2 omega_k),
+  // rho the spectral radius assumed for the Jacobi iteration. The first
+  // iterations are plain, as Wang advises.
+  const bool chebyshev = settings_.acceleration == "chebyshev";
+  constexpr Real kChebyshevRadius = 0.95;
+  constexpr int kChebyshevDelay = 2;
+  Real omega = 1;
+  if (chebyshev) previous_.assign(total.begin(), total.end());
   for (;;) {
 #pragma omp parallel for schedule(static)
     for (std::size_t i = 0; i < n; ++i) increment_[i] = source(s, i, dt, densitySolve, velocity) + clampOffset_[i];
+    // The residual of the projected system: r_i where q_i > 0 (either sign:
+    // an overshot pressure counts), max(0, r_i) where q_i = 0.
     error = orderedSum(n, partial_, [&](std::size_t i) {
-              return std::max(Real(0), increment_[i]) / gradients_.restDensity[i];
+              const Real r = total[i] > 0 ? std::abs(increment_[i]) : std::max(Real(0), increment_[i]);
+              return r / gradients_.restDensity[i];
             }) /
             double(n);
     if ((iterations >= minIterations && error <= tolerance) || iterations >= settings_.maxIterations) break;
+    if (chebyshev) {
+      const Real rho2 = kChebyshevRadius * kChebyshevRadius;
+      omega = iterations < kChebyshevDelay    ? Real(1)
+              : iterations == kChebyshevDelay ? Real(2) / (Real(2) - rho2)
+                                              : Real(4) / (Real(4) - rho2 * omega);
 #pragma omp parallel for schedule(static)
-    for (std::size_t i = 0; i < n; ++i) {
-      const Real updated = std::max(Real(0), total[i] + kRelaxation * increment_[i] * invDt2 * inverseDiagonal_[i]);
-      increment_[i] = updated - total[i];
-      total[i] = updated;
+      for (std::size_t i = 0; i < n; ++i) {
+        const Real jacobi = std::max(Real(0), total[i] + kRelaxation * increment_[i] * invDt2 * inverseDiagonal_[i]);
+        const Real updated = std::max(Real(0), omega * (jacobi - previous_[i]) + previous_[i]);
+        previous_[i] = total[i];
+        increment_[i] = updated - total[i];
+        total[i] = updated;
+      }
+    } else {
+#pragma omp parallel for schedule(static)
+      for (std::size_t i = 0; i < n; ++i) {
+        const Real updated = std::max(Real(0), total[i] + kRelaxation * increment_[i] * invDt2 * inverseDiagonal_[i]);
+        increment_[i] = updated - total[i];
+        total[i] = updated;
+      }
     }
     extrapolateWallPressure(s, wallWeights_, increment_, wallPressure_);
     addPressureVelocity(s, gradients_, increment_, wallPressure_, dt, velocity);

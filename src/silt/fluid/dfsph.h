@@ -84,6 +84,7 @@ class DfsphSolver final : public PressureSolver {
   std::vector<Real> inverseDiagonal_;  // 1 / D_i, 0 where D_i vanishes (a lone particle)
   std::vector<char> bulk_;             // enough neighbours for the divergence-free solve
   std::vector<Real> total_, divergenceTotal_, increment_;  // q summed over the iterations, and this one's
+  std::vector<Real> previous_;  // q one iteration back (Chebyshev)
   std::vector<Real> clampOffset_;  // c_i: lifts an expanded particle's source to 0
   std::vector<double> partial_;
   std::vector<Real> wallPressure_, zero_;  // per wall sample, Pa; zeros for the q-free wall term

@@ -70,6 +70,7 @@ struct PressureSolverSettings {
   Real densityTolerance = Real(5e-4);     // DFSPH: mean compression at which the density solve stops
   Real divergenceTolerance = Real(1e-3);  // DFSPH: mean dt Drho/Dt / rho_0 at which the divergence solve stops
   int maxIterations = 100;                // DFSPH: cap per solve
+  std::string acceleration = "none";      // DFSPH: "none" (relaxed Jacobi) or "chebyshev"
 };
 
 // Throws std::invalid_argument for an unknown method (the scene parser

@@ -105,6 +105,7 @@ struct SimulationSpec {
   double densityTolerance = 5e-4;       // DFSPH: mean compression at which the density solve stops
   double divergenceTolerance = 1e-3;    // DFSPH: mean dt Drho/Dt / rho_0 at which the divergence solve stops
   int maxPressureIterations = 100;      // DFSPH: iteration cap of each solve
+  std::string pressureAcceleration = "none";  // DFSPH: "none" (relaxed Jacobi) or "chebyshev"
   std::string viscositySolver = "explicit";  // "explicit" or "implicit" (fluid/viscosity_solver.h)
   double viscosityTolerance = 1e-3;          // implicit: residual over the first at which the solve stops
   int maxViscosityIterations = 100;          // implicit: iteration cap per step

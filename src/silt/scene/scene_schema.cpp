@@ -40,6 +40,10 @@ const std::vector<KeySpec<SimulationSpec>>& simulationKeys() {
        "is under this"},
       {"maxPressureIterations", "–", &S::maxPressureIterations, 1, 10000, "[1, 10000]", {},
        "`dfsph`: the iteration cap of each solve"},
+      {"pressureAcceleration", "–", &S::pressureAcceleration, 0, 0, "", {"none", "chebyshev"},
+       "`dfsph`: `\"none\"` runs both solves' relaxed Jacobi iterations plain; `\"chebyshev\"` accelerates "
+       "them (a third of the density iterations in fig. 4), and leaves a tank at rest's pressure gradient "
+       "swinging by up to 7 % from frame to frame at the default tolerance (docs/model.md, \"Pressure solvers\")"},
       {"viscositySolver", "–", &S::viscositySolver, 0, 0, "", {"explicit", "implicit"},
        "how the Laplacian viscosity (water's and mud's) is applied: explicitly, which bounds the step by "
        "0.125 h²/ν_max (mud at 5 Pa s and Δx = 2.2 mm: 0.19 ms), or by backward Euler solved with conjugate "

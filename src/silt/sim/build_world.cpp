@@ -177,6 +177,7 @@ World buildWorld(const Scene& sceneIn, bool settle) {
     solver.densityTolerance = Real(scene.simulation.densityTolerance);
     solver.divergenceTolerance = Real(scene.simulation.divergenceTolerance);
     solver.maxIterations = scene.simulation.maxPressureIterations;
+    solver.acceleration = scene.simulation.pressureAcceleration;
     world.pressureSolver = makePressureSolver(solver);
   }
   {
