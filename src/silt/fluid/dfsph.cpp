@@ -281,10 +281,10 @@ Real DfsphSolver::source(const FluidSystem& s, std::size_t i, Real dt, bool dens
 // q_i <- max(0, q_i + omega r_i / (dt^2 D_i)). omega = 1/2 keeps the mode that
 // alternates from particle to particle from growing (its eigenvalue of
 // D^-1 A is near 2), and the projection lets a pressure that overshot come
-// down again, where adding only left it as noise. Until the mean residual of
-// the projected system (|r_i| where q_i > 0, max(0, r_i) where q_i = 0) over
-// rho_0 is under the tolerance. With "pressureAcceleration": "chebyshev" the
-// Jacobi updates are Chebyshev-accelerated.
+// down again, where adding only left it as noise. Until the mean max(0, r_i)
+// over rho_0 is under the tolerance. With "pressureAcceleration": "chebyshev"
+// the Jacobi updates are Chebyshev-accelerated, and the stopping mean counts
+// |r_i| where q_i > 0.
 int DfsphSolver::solve(FluidSystem& s, Real dt, bool densitySolve, std::vector<Vec3>& velocity, double& error) {
   ParticleStore& ps = s.particles;
   const std::size_t n = ps.size();
@@ -328,10 +328,13 @@ int DfsphSolver::solve(FluidSystem& s, Real dt, bool densitySolve, std::vector<V
   for (;;) {
 #pragma omp parallel for schedule(static)
     for (std::size_t i = 0; i < n; ++i) increment_[i] = source(s, i, dt, densitySolve, velocity) + clampOffset_[i];
-    // The residual of the projected system: r_i where q_i > 0 (either sign:
-    // an overshot pressure counts), max(0, r_i) where q_i = 0.
+    // The mean compression left, max(0, r_i). Chebyshev's updates overshoot,
+    // so with them the residual of the projected system counts: |r_i| where
+    // q_i > 0 (an overshot pressure's expansion counts), max(0, r_i) where
+    // q_i = 0. (The plain iterations rise from below; with that residual the
+    // tank at rest with XSPH went from a gradient within 2.2 % to 3.6 %.)
     error = orderedSum(n, partial_, [&](std::size_t i) {
-              const Real r = total[i] > 0 ? std::abs(increment_[i]) : std::max(Real(0), increment_[i]);
+              const Real r = chebyshev && total[i] > 0 ? std::abs(increment_[i]) : std::max(Real(0), increment_[i]);
               return r / gradients_.restDensity[i];
             }) /
             double(n);
