@@ -332,7 +332,7 @@ int DfsphSolver::solve(FluidSystem& s, Real dt, bool densitySolve, std::vector<V
     // so with them the residual of the projected system counts: |r_i| where
     // q_i > 0 (an overshot pressure's expansion counts), max(0, r_i) where
     // q_i = 0. (The plain iterations rise from below; with that residual the
-    // tank at rest with XSPH went from a gradient within 2.2 % to 3.6 %.)
+    // tank at rest with XSPH went from a gradient within 3.1 % to 3.6 %.)
     error = orderedSum(n, partial_, [&](std::size_t i) {
               const Real r = chebyshev && total[i] > 0 ? std::abs(increment_[i]) : std::max(Real(0), increment_[i]);
               return r / gradients_.restDensity[i];
