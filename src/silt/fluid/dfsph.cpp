@@ -20,18 +20,23 @@ constexpr std::uint32_t kMinBulkNeighbours = 20;
 // (Pa, per wall sample) make in one step:
 // dv_i = -dt / m_i [sum_j f_ij (q_i + q_j) grad W_ij + f_i sum_b w_b (q_i + p_b / delta_0,i^2) grad W_ib],
 // delta_0 = rho_0 / m: the WCSPH solver's wall term (Akinci 2012 eq. 10 with Adami's p_b).
+// With zeroPressure (q = 0 everywhere: the wall's gravity term alone) the
+// fluid pairs add nothing and only particles beside a wall are visited.
 void addPressureVelocity(const FluidSystem& s, const PairGradients& g, const std::vector<Real>& q,
-                         const std::vector<Real>& wallPressure, Real dt, std::vector<Vec3>& velocity) {
+                         const std::vector<Real>& wallPressure, Real dt, std::vector<Vec3>& velocity,
+                         bool zeroPressure = false) {
   const ParticleStore& ps = s.particles;
   const std::size_t n = ps.size();
   const Real* m = ps.mass.data();
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < n; ++i) {
+    if (zeroPressure && s.boundaryNeighbours.begin(i) == s.boundaryNeighbours.end(i)) continue;
     const Real fi = g.fraction[i];
-    const Real qi = q[i];
+    const Real qi = zeroPressure ? Real(0) : q[i];
     Vec3 force = Vec3::Zero();
     // The particle's own slot has a zero gradient, so it adds nothing.
-    if (g.uniform[i]) {  // every f_ij is f_i: one product per particle, not per pair
+    if (zeroPressure) {
+    } else if (g.uniform[i]) {  // every f_ij is f_i: one product per particle, not per pair
       for (std::uint32_t k = s.neighbours.begin(i); k < s.neighbours.end(i); ++k)
         force -= (qi + q[s.neighbours.index[k]]) * g.fluid[k];
       force *= fi;
@@ -231,9 +236,7 @@ void DfsphSolver::addPressureAccelerations(FluidSystem& s, Real dt, PressureSolv
   for (std::size_t i = 0; i < n; ++i) predictedVelocity_[i] = ps.velocity[i] + dt * ps.acceleration[i];
   // The wall's gravity term is independent of q: applied once.
   wallHydrostaticPressure(s, wallPressure_);
-  zero_.assign(n, Real(0));
-
-  addPressureVelocity(s, gradients_, zero_, wallPressure_, dt, predictedVelocity_);
+  addPressureVelocity(s, gradients_, total_, wallPressure_, dt, predictedVelocity_, /*zeroPressure=*/true);
   report.densityIterations = solve(s, dt, true, predictedVelocity_, report.densityError);
 
   // The pressure found, p = q delta^2, the next warm start; the pressure that

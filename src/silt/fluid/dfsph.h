@@ -87,7 +87,7 @@ class DfsphSolver final : public PressureSolver {
   std::vector<Real> previous_;  // q one iteration back (Chebyshev)
   std::vector<Real> clampOffset_;  // c_i: lifts an expanded particle's source to 0
   std::vector<double> partial_;
-  std::vector<Real> wallPressure_, zero_;  // per wall sample, Pa; zeros for the q-free wall term
+  std::vector<Real> wallPressure_;  // per wall sample, Pa
   std::vector<Real> wallWeights_;  // per boundary-to-fluid slot, q_f -> p_b (wallPressureWeights)
   std::vector<Vec3> predictedVelocity_;
   PairGradients gradients_;
