@@ -82,3 +82,36 @@ TEST(Dfsph, RestartIsExact) {
   advanceTo(b, 0.1);
   EXPECT_TRUE(encodeCheckpoint(a, 2) == encodeCheckpoint(b, 2));
 }
+
+// pressureAcceleration "chebyshev": the dam break holds the same density
+// bound as the plain iterations (its stopping mean also counts an overshot
+// pressure's expansion), loses nothing, takes fewer density iterations, and
+// gives the same bits with 1 and 2 threads.
+TEST(Dfsph, ChebyshevHoldsTheDensityInFewerIterations) {
+  std::vector<std::string> chebyshev = kDamBreak;
+  chebyshev.push_back("simulation.pressureAcceleration=chebyshev");
+  World plain = test::loadWorld("scenes/dam_break.json", kDamBreak);
+  World fast = test::loadWorld("scenes/dam_break.json", chebyshev);
+  const std::size_t n = fast.particles.size();
+  for (int k = 1; k <= 6; ++k) {
+    advanceTo(fast, 0.05 * k);
+    EXPECT_LT(meanCompression(fast), 1e-3) << "t = " << 0.05 * k;
+  }
+  advanceTo(plain, 0.3);
+  EXPECT_EQ(fast.particles.size(), n);
+  EXPECT_EQ(fast.ledger.removedCount[0], 0u);
+  EXPECT_LT(fast.densityIterations, plain.densityIterations);
+  std::printf("dam break, 0.3 s: density iterations %llu (chebyshev) against %llu (plain), steps %llu and %llu\n",
+              (unsigned long long)fast.densityIterations, (unsigned long long)plain.densityIterations,
+              (unsigned long long)fast.steps, (unsigned long long)plain.steps);
+  auto run = [&](int threads) {
+    omp_set_num_threads(threads);
+    World w = test::loadWorld("scenes/dam_break.json", chebyshev);
+    advanceTo(w, 0.1);
+    omp_set_num_threads(omp_get_num_procs());
+    return std::make_pair(encodeCheckpoint(w, 1), w.densityIterations);
+  };
+  const auto one = run(1), two = run(2);
+  EXPECT_EQ(one.second, two.second);
+  EXPECT_TRUE(one.first == two.first);
+}
