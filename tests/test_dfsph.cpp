@@ -25,6 +25,25 @@ double meanCompression(const World& w) {
                                             w.particles.mass[i])));
   return sum / double(w.particles.size());
 }
+
+// Runs w to 0.3 s, checking the mean compression at every 0.05 s against the
+// solver's 0.05 % plus what one step moves (0.1 % in all).
+void expectHoldsItsDensityFor0p3s(World& w) {
+  for (int k = 1; k <= 6; ++k) {
+    advanceTo(w, 0.05 * k);
+    EXPECT_LT(meanCompression(w), 1e-3) << "t = " << 0.05 * k;
+  }
+}
+
+// The dam break with these overrides run to 0.1 s on the given threads: its
+// checkpoint bytes and density iterations.
+std::pair<std::string, std::uint64_t> damBreakWithThreads(const std::vector<std::string>& overrides, int threads) {
+  omp_set_num_threads(threads);
+  World w = test::loadWorld("scenes/dam_break.json", overrides);
+  advanceTo(w, 0.1);
+  omp_set_num_threads(omp_get_num_procs());
+  return {encodeCheckpoint(w, 1), w.densityIterations};
+}
 }  // namespace
 
 // The dam break with DFSPH: every particle stays in the tank, the density
@@ -37,10 +56,7 @@ TEST(Dfsph, DamBreakHoldsItsDensityWithLongerSteps) {
   ASSERT_STREQ(dfsph.pressureSolver->name(), "dfsph");
   ASSERT_STREQ(wcsph.pressureSolver->name(), "wcsph");
   const std::size_t n = dfsph.particles.size();
-  for (int k = 1; k <= 6; ++k) {
-    advanceTo(dfsph, 0.05 * k);
-    EXPECT_LT(meanCompression(dfsph), 1e-3) << "t = " << 0.05 * k;
-  }
+  expectHoldsItsDensityFor0p3s(dfsph);
   advanceTo(wcsph, 0.3);
   EXPECT_EQ(dfsph.particles.size(), n);
   EXPECT_EQ(dfsph.ledger.removedCount[0], 0u);
@@ -53,16 +69,9 @@ TEST(Dfsph, DamBreakHoldsItsDensityWithLongerSteps) {
 // Same scene, same seed: the same bits with 1 and 2 threads (the solver's
 // means are summed in a fixed order, so the iteration counts agree).
 TEST(Dfsph, IdenticalWithOneAndTwoThreads) {
-  auto run = [](int threads) {
-    omp_set_num_threads(threads);
-    std::vector<std::string> overrides = kDamBreak;
-    overrides.push_back("simulation.reorderEvery=3");
-    World w = test::loadWorld("scenes/dam_break.json", overrides);
-    advanceTo(w, 0.1);
-    omp_set_num_threads(omp_get_num_procs());
-    return std::make_pair(encodeCheckpoint(w, 1), w.densityIterations);
-  };
-  const auto one = run(1), two = run(2);
+  std::vector<std::string> overrides = kDamBreak;
+  overrides.push_back("simulation.reorderEvery=3");
+  const auto one = damBreakWithThreads(overrides, 1), two = damBreakWithThreads(overrides, 2);
   EXPECT_EQ(one.second, two.second);
   EXPECT_TRUE(one.first == two.first);
 }
@@ -93,10 +102,7 @@ TEST(Dfsph, ChebyshevHoldsTheDensityInFewerIterations) {
   World plain = test::loadWorld("scenes/dam_break.json", kDamBreak);
   World fast = test::loadWorld("scenes/dam_break.json", chebyshev);
   const std::size_t n = fast.particles.size();
-  for (int k = 1; k <= 6; ++k) {
-    advanceTo(fast, 0.05 * k);
-    EXPECT_LT(meanCompression(fast), 1e-3) << "t = " << 0.05 * k;
-  }
+  expectHoldsItsDensityFor0p3s(fast);
   advanceTo(plain, 0.3);
   EXPECT_EQ(fast.particles.size(), n);
   EXPECT_EQ(fast.ledger.removedCount[0], 0u);
@@ -104,14 +110,7 @@ TEST(Dfsph, ChebyshevHoldsTheDensityInFewerIterations) {
   std::printf("dam break, 0.3 s: density iterations %llu (chebyshev) against %llu (plain), steps %llu and %llu\n",
               (unsigned long long)fast.densityIterations, (unsigned long long)plain.densityIterations,
               (unsigned long long)fast.steps, (unsigned long long)plain.steps);
-  auto run = [&](int threads) {
-    omp_set_num_threads(threads);
-    World w = test::loadWorld("scenes/dam_break.json", chebyshev);
-    advanceTo(w, 0.1);
-    omp_set_num_threads(omp_get_num_procs());
-    return std::make_pair(encodeCheckpoint(w, 1), w.densityIterations);
-  };
-  const auto one = run(1), two = run(2);
+  const auto one = damBreakWithThreads(chebyshev, 1), two = damBreakWithThreads(chebyshev, 2);
   EXPECT_EQ(one.second, two.second);
   EXPECT_TRUE(one.first == two.first);
 }
