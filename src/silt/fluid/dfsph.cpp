@@ -5,7 +5,6 @@
 #include <limits>
 
 #include "silt/core/ordered_sum.h"
-#include "silt/fluid/density.h"
 
 namespace silt {
 namespace {
@@ -35,12 +34,11 @@ void addPressureVelocity(const FluidSystem& s, const PairGradients& g, const std
     const Real qi = zeroPressure ? Real(0) : q[i];
     Vec3 force = Vec3::Zero();
     // The particle's own slot has a zero gradient, so it adds nothing.
-    if (zeroPressure) {
-    } else if (g.uniform[i]) {  // every f_ij is f_i: one product per particle, not per pair
+    if (!zeroPressure && g.uniform[i]) {  // every f_ij is f_i: one product per particle, not per pair
       for (std::uint32_t k = s.neighbours.begin(i); k < s.neighbours.end(i); ++k)
         force -= (qi + q[s.neighbours.index[k]]) * g.fluid[k];
       force *= fi;
-    } else {
+    } else if (!zeroPressure) {
       for (std::uint32_t k = s.neighbours.begin(i); k < s.neighbours.end(i); ++k) {
         const std::uint32_t j = s.neighbours.index[k];
         force -= std::min(fi, g.fraction[j]) * (qi + q[j]) * g.fluid[k];

@@ -43,10 +43,6 @@ void ImplicitViscositySolver::apply(ParticleStore& ps, const NeighbourLists& nei
   const MaterialIndex* mat = ps.material.data();
   const Real epsilon = laplacianEpsilon(smoothingLength);
 
-  // The phase of each particle, read per pair below (a column, not a lookup in the materials).
-  sand_.resize(n);
-#pragma omp parallel for schedule(static)
-  for (std::size_t i = 0; i < n; ++i) sand_[i] = materials[mat[i]].isSand;
   // The pair terms, the diagonal blocks, the start x_0 = v* and r_0 = b - A x_0.
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < n; ++i) {
@@ -63,7 +59,7 @@ void ImplicitViscositySolver::apply(ParticleStore& ps, const NeighbourLists& nei
       const Real pairDensity = Real(0.5) * (rho[i] + rho[j]);
       const Real coefficient =
           dt * kViscosityFactor *
-          pairViscosity(nu[i], sand_[i] != 0, nu[j], sand_[j] != 0) * m[i] * m[j] /
+          pairViscosity(nu[i], materials[mat[i]].isSand, nu[j], materials[mat[j]].isSand) * m[i] * m[j] /
           (pairDensity * (r2 + epsilon));
       pairTerm_[k] = coefficient * kernel.gradient(xij, std::sqrt(r2));
       diagonal -= pairTerm_[k] * xij.transpose();

@@ -32,7 +32,6 @@ class ImplicitViscositySolver final : public ViscositySolver {
 
   ViscositySolverSettings settings_;
   std::vector<Vec3> pairTerm_;         // per neighbour slot: dt K nu_ij m_i m_j / rho_ij / (r^2 + eps) grad W_ij
-  std::vector<char> sand_;             // per particle: 1 for sand (the pair viscosity's phase)
   std::vector<Mat3> inverseDiagonal_;  // per particle: the inverse of A's 3x3 diagonal block
   std::vector<Vec3> solution_, product_;
   ConjugateGradientScratch<Vec3> solver_;

@@ -17,10 +17,11 @@ namespace {
 constexpr Real kDrySaturation = Real(1e-6);
 }  // namespace
 
-void updateMaterialLaws(ParticleStore& particles, const std::vector<MaterialParams>& materials, Real waterDensity,
+Real updateMaterialLaws(ParticleStore& particles, const std::vector<MaterialParams>& materials, Real waterDensity,
                         Real bulkVolume) {
   const std::size_t n = particles.size();
-#pragma omp parallel for schedule(static)
+  Real wettest = 0;
+#pragma omp parallel for schedule(static) reduction(max : wettest)
   for (std::size_t i = 0; i < n; ++i) {
     const MaterialParams& m = materials[particles.material[i]];
     if (!m.isSand) {
@@ -32,11 +33,13 @@ void updateMaterialLaws(ParticleStore& particles, const std::vector<MaterialPara
     }
     const Real s = Real(particles.storedWater[i] / (double(waterDensity) * m.porosity * bulkVolume));
     particles.saturation[i] = s;
+    wettest = std::max(wettest, s);
     particles.cohesion[i] = m.law.cohesion(s);
     particles.frictionCoefficient[i] = m.frictionCoefficient * m.law.frictionFactor(s);
     // Mud: the mixture's dynamic viscosity mu'(S) as a kinematic one, plus the sand's own.
     particles.viscosity[i] = m.kinematicViscosity + m.law.mixtureViscosity(s) / m.restDensity;
   }
+  return wettest;
 }
 
 void startDarcyStep(std::size_t particleCount, PorousScratch& scratch) {
@@ -201,15 +204,6 @@ Real porousTimeStepLimit(const std::vector<MaterialParams>& materials, const Dar
     limit = std::min(limit, Real(0.5) * params.smoothingLength * params.smoothingLength / (3 * diffusivity));
   }
   return limit;
-}
-
-Real maxSandSaturation(const ParticleStore& particles, const std::vector<MaterialParams>& materials) {
-  const std::size_t n = particles.size();
-  Real largest = 0;
-#pragma omp parallel for schedule(static) reduction(max : largest)
-  for (std::size_t i = 0; i < n; ++i)
-    if (materials[particles.material[i]].isSand) largest = std::max(largest, particles.saturation[i]);
-  return largest;
 }
 
 }  // namespace silt

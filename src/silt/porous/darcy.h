@@ -56,7 +56,9 @@ double diffuseStoredWater(ParticleStore& particles, const NeighbourLists& neighb
 
 // Saturation S = m_f / (rho_w phi V); also recomputes the per-particle
 // material columns (cohesion, friction coefficient, viscosity) from S.
-void updateMaterialLaws(ParticleStore& particles, const std::vector<MaterialParams>& materials, Real waterDensity,
+// Returns the largest saturation of any sand particle (0 without sand), for
+// porousTimeStepLimit.
+Real updateMaterialLaws(ParticleStore& particles, const std::vector<MaterialParams>& materials, Real waterDensity,
                         Real bulkVolume);
 
 // The largest stable porous time step while no sand is wetter than
@@ -65,9 +67,6 @@ void updateMaterialLaws(ParticleStore& particles, const std::vector<MaterialPara
 // a pore is over full; infinity without sand or with dry sand only.
 Real porousTimeStepLimit(const std::vector<MaterialParams>& materials, const DarcyParams& params,
                          Real maxSaturation);
-
-// The largest saturation of any sand particle (0 without sand).
-Real maxSandSaturation(const ParticleStore& particles, const std::vector<MaterialParams>& materials);
 
 // How many equal substeps of a step dt keep each under the limit (at least 1).
 inline int porousSubsteps(Real dt, Real limit) {

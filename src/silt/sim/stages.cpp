@@ -105,18 +105,19 @@ class DarcyFlowStage final : public Stage {
     const SimulationParams& p = world.params;
     startDarcyStep(ps.size(), world.porous);
     // Each substep's limit follows the wettest pore at its start: dry and
-    // moist sand diffuse slower than full pores, over-full ones faster.
+    // moist sand diffuse slower than full pores, over-full ones faster. The
+    // material laws, which every substep ends with, give the next one's.
+    Real wettest = updateMaterialLaws(ps, world.materials, p.waterDensity, p.bulkVolume);
     Real remaining = dt;
     int substeps = 0;
     while (remaining > 0) {
-      const Real limit =
-          porousTimeStepLimit(world.materials, darcyParams(p), maxSandSaturation(ps, world.materials));
+      const Real limit = porousTimeStepLimit(world.materials, darcyParams(p), wettest);
       const int left = porousSubsteps(remaining, limit);
       const Real substep = left == 1 ? remaining : remaining / Real(left);
       world.ledger.drainedWater +=
           diffuseStoredWater(ps, world.fluidNeighbours, world.boundary, world.boundaryNeighbours, world.kernel,
                              world.materials, darcyParams(p), substep, world.porous);
-      updateMaterialLaws(ps, world.materials, p.waterDensity, p.bulkVolume);
+      wettest = updateMaterialLaws(ps, world.materials, p.waterDensity, p.bulkVolume);
       remaining = left == 1 ? Real(0) : remaining - substep;
       ++substeps;
     }
