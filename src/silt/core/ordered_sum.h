@@ -5,6 +5,7 @@
 // the state) do not depend on the threads.
 #include <algorithm>
 #include <cstddef>
+#include <cstdint>
 #include <vector>
 
 namespace silt {
@@ -24,6 +25,25 @@ double orderedSum(std::size_t n, std::vector<double>& partial, F&& term) {
   double total = 0;
   for (double p : partial) total += p;
   return total;
+}
+
+// sum over k in [begin, end) of term(k), in four running sums (slots k, k+1,
+// k+2, k+3 of each group of four; the rest into the first), added as
+// (s0 + s1) + (s2 + s3). A single running sum waits on its own addition's
+// latency at every pair; four let the pairs overlap. The order is fixed by
+// the list alone, so the result does not depend on the thread count.
+template <typename Value, typename Term>
+inline Value fourWaySum(std::uint32_t begin, std::uint32_t end, Value zero, Term&& term) {
+  Value s0 = zero, s1 = zero, s2 = zero, s3 = zero;
+  std::uint32_t k = begin;
+  for (; k + 4 <= end; k += 4) {
+    s0 += term(k);
+    s1 += term(k + 1);
+    s2 += term(k + 2);
+    s3 += term(k + 3);
+  }
+  for (; k < end; ++k) s0 += term(k);
+  return (s0 + s1) + (s2 + s3);
 }
 
 }  // namespace silt

@@ -35,14 +35,15 @@ void addPressureVelocity(const FluidSystem& s, const PairGradients& g, const std
     Vec3 force = Vec3::Zero();
     // The particle's own slot has a zero gradient, so it adds nothing.
     if (!zeroPressure && g.uniform[i]) {  // every f_ij is f_i: one product per particle, not per pair
-      for (std::uint32_t k = s.neighbours.begin(i); k < s.neighbours.end(i); ++k)
-        force -= (qi + q[s.neighbours.index[k]]) * g.fluid[k];
+      const std::uint32_t* j = s.neighbours.index.data();
+      force = -fourWaySum(s.neighbours.begin(i), s.neighbours.end(i), Vec3::Zero().eval(),
+                          [&](std::uint32_t k) { return ((qi + q[j[k]]) * g.fluid[k]).eval(); });
       force *= fi;
     } else if (!zeroPressure) {
-      for (std::uint32_t k = s.neighbours.begin(i); k < s.neighbours.end(i); ++k) {
-        const std::uint32_t j = s.neighbours.index[k];
-        force -= std::min(fi, g.fraction[j]) * (qi + q[j]) * g.fluid[k];
-      }
+      const std::uint32_t* j = s.neighbours.index.data();
+      force = -fourWaySum(s.neighbours.begin(i), s.neighbours.end(i), Vec3::Zero().eval(), [&](std::uint32_t k) {
+        return (std::min(fi, g.fraction[j[k]]) * (qi + q[j[k]]) * g.fluid[k]).eval();
+      });
     }
     const Real rho0 = g.restDensity[i];
     const Real wallScale = (m[i] / rho0) * (m[i] / rho0);  // p_b -> q_b
@@ -134,9 +135,10 @@ void wallHydrostaticPressure(const FluidSystem& s, std::vector<Real>& wallPressu
 inline Real densityRate(const FluidSystem& s, const PairGradients& g, std::size_t i, const std::vector<Vec3>& v) {
   const ParticleStore& ps = s.particles;
   const Vec3 vi = v[i];
-  Real fluid = 0;
-  for (std::uint32_t k = s.neighbours.begin(i); k < s.neighbours.end(i); ++k)
-    fluid += (vi - v[s.neighbours.index[k]]).dot(g.fluid[k]);  // the own slot's gradient is zero
+  const std::uint32_t* j = s.neighbours.index.data();
+  // The own slot's gradient is zero.
+  const Real fluid = fourWaySum(s.neighbours.begin(i), s.neighbours.end(i), Real(0),
+                                [&](std::uint32_t k) { return (vi - v[j[k]]).dot(g.fluid[k]); });
   Real wall = 0;
   for (std::uint32_t k = s.boundaryNeighbours.begin(i); k < s.boundaryNeighbours.end(i); ++k) {
     const std::uint32_t b = s.boundaryNeighbours.index[k];

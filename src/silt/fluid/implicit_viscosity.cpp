@@ -17,12 +17,12 @@ void ImplicitViscositySolver::multiply(const ParticleStore& ps, const NeighbourL
   const Vec3* x = ps.position.data();
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < n; ++i) {
-    Vec3 sum = ps.mass[i] * u[i];
-    for (std::uint32_t k = neighbours.begin(i); k < neighbours.end(i); ++k) {
-      const std::uint32_t j = neighbours.index[k];
-      sum -= pairTerm_[k] * (u[i] - u[j]).dot(x[i] - x[j]);
-    }
-    out[i] = sum;
+    const std::uint32_t* j = neighbours.index.data();
+    const Vec3 ui = u[i], xi = x[i];
+    out[i] = ps.mass[i] * ui - fourWaySum(neighbours.begin(i), neighbours.end(i), Vec3::Zero().eval(),
+                                          [&](std::uint32_t k) {
+                                            return (pairTerm_[k] * (ui - u[j[k]]).dot(xi - x[j[k]])).eval();
+                                          });
   }
 }
 
