@@ -329,40 +329,187 @@ TEST(Drag, APairExchangesMomentumAtTheDarcyForchheimerRate) {
   EXPECT_EQ(two.velocity[water][1], 0);
 }
 
+// Water sliding at U over a sand bed at rest loses momentum at the skin
+// friction law tau_b = rho_w C_f U^2: over the bed's interior (two kernel
+// radii from the patch's edges) the force per unit of bed area is that within
+// 10 % (the share of the area, A_i = 2 V_i |n_i|, is the kernel sum's
+// estimate). The sand gains what the water loses (momentum kept to rounding),
+// and water moving straight at the bed feels none of it.
+TEST(Drag, BedShearSlowsWaterOverABedAtTheSkinFrictionLaw) {
+  World w = test::loadWorld("scenes/first_run.json", {"simulation.interphaseDrag=\"bedShear\""});
+  MaterialIndex waterMaterial = 0, sandMaterial = 0;
+  for (std::size_t k = 0; k < w.materials.size(); ++k)
+    (w.materials[k].isSand ? sandMaterial : waterMaterial) = MaterialIndex(k);
+  const Real dx = w.params.spacing;
+  constexpr int kSide = 24, kLayers = 4, kEdge = 4;  // kEdge columns = 2 h_s, h_s = 2 dx
+  const double U = 0.5, dt = 1e-4;
+  auto patch = [&](const Vec3& waterVelocity) {
+    ParticleStore ps;
+    for (int layer = -kLayers; layer < kLayers; ++layer)
+      for (int ix = 0; ix < kSide; ++ix)
+        for (int iz = 0; iz < kSide; ++iz) {
+          const MaterialIndex material = layer < 0 ? sandMaterial : waterMaterial;
+          ps.add(Vec3((ix + Real(0.5)) * dx, (layer + Real(0.5)) * dx, (iz + Real(0.5)) * dx),
+                 layer < 0 ? Vec3::Zero() : waterVelocity, w.materials[material].particleMass, material);
+          ps.density.back() = w.materials[material].restDensity;
+        }
+    return ps;
+  };
+  ParticleStore ps = patch(Vec3(Real(U), 0, 0));
+  UniformGrid grid;
+  grid.build(ps.position, Vec3(-dx, -(kLayers + 1) * dx, -dx), Vec3::Constant((kSide + 2) * dx),
+             w.params.supportRadius);
+  NeighbourLists lists;
+  findNeighbours(grid, ps.position, w.params.supportRadius, lists);
+  auto interior = [&](std::size_t i) {
+    const double x = double(ps.position[i][0] / dx), z = double(ps.position[i][2] / dx);
+    return x > kEdge && x < kSide - kEdge && z > kEdge && z < kSide - kEdge;
+  };
+  auto momentum = [](const ParticleStore& s) {
+    Vec3d sum = Vec3d::Zero();
+    for (std::size_t i = 0; i < s.size(); ++i) sum += double(s.mass[i]) * s.velocity[i].cast<double>();
+    return sum;
+  };
+  const Vec3d before = momentum(ps);
+  ParticleStore moved = ps;
+  DragScratch scratch;
+  applyBedShear(moved, lists, w.kernel, w.materials, w.params.waterDensity, w.params.waterViscosity,
+                w.params.gravity.norm(), Real(dt), scratch);
+
+  double force = 0, waterLost = 0, sandGained = 0, scale = 0;
+  for (std::size_t i = 0; i < ps.size(); ++i) {
+    const double change = double(moved.mass[i]) * double(moved.velocity[i][0] - ps.velocity[i][0]);
+    const bool sand = w.materials[ps.material[i]].isSand;
+    // The water's loss as the stage booked it (its velocity's change carries
+    // the float rounding of v ~ U, 1e-4 of a change this small).
+    if (sand) sandGained += change;
+    else waterLost -= double(scratch.momentumChange[i][0]);
+    if (!sand && interior(i)) force -= change / dt;
+    scale += double(ps.mass[i]) * U;
+  }
+  const double area = std::pow(double(kSide - 2 * kEdge) * double(dx), 2);
+  const double expected = double(w.params.waterDensity) * double(w.materials[sandMaterial].bedFriction) * U * U;
+  RecordProperty("stressOverLaw", test::figure(force / area / expected));
+  EXPECT_NEAR(force / area, expected, 0.1 * expected);
+  EXPECT_GT(waterLost, 0);
+  EXPECT_NEAR(sandGained, waterLost, 1e-5 * waterLost);
+  EXPECT_LT((momentum(moved) - before).norm(), 1e-6 * scale);
+
+  // Straight at the bed: no tangential velocity in the interior, no friction there.
+  ParticleStore falling = patch(Vec3(0, Real(-U), 0));
+  ParticleStore fallen = falling;
+  applyBedShear(fallen, lists, w.kernel, w.materials, w.params.waterDensity, w.params.waterViscosity,
+                w.params.gravity.norm(), Real(dt), scratch);
+  for (std::size_t i = 0; i < falling.size(); ++i)
+    if (interior(i)) EXPECT_LT(double((fallen.velocity[i] - falling.velocity[i]).norm()), 1e-3 * U * 1e-3) << i;
+}
+
+// Shields' threshold (Soulsby & Whitehouse 1997) for the first run's sand
+// (quartz grains, rho_g = 1600 / 0.6 kg/m^3, d = 0.5 mm, in water at 1e-6 m^2/s):
+// D* = 12.7, theta_c = 0.031, tau_c = 0.25 Pa, within the Shields diagram's
+// spread for medium sand (0.2-0.35 Pa). In the patch of the test above, a
+// flow at 0.5 m/s (tau_b = 0.75 Pa) entrains the top layer of the bed and
+// nothing under it; at 0.2 m/s (0.12 Pa) nothing.
+TEST(Drag, BedShearEntrainsTheTopGrainsAboveShieldsThreshold) {
+  World w = test::loadWorld("scenes/first_run.json", {"simulation.interphaseDrag=\"bedShear\""});
+  MaterialIndex waterMaterial = 0, sandMaterial = 0;
+  for (std::size_t k = 0; k < w.materials.size(); ++k)
+    (w.materials[k].isSand ? sandMaterial : waterMaterial) = MaterialIndex(k);
+  const MaterialParams& sand = w.materials[sandMaterial];
+  const double nu = 1e-6, rhoW = 1000, g = 9.81, d = double(sand.grainDiameter);
+  ASSERT_NEAR(d, 5e-4, 1e-9);
+  const double grain = double(sand.restDensity) / (1 - double(sand.porosity));
+  const double dStar = d * std::cbrt(g * (grain / rhoW - 1) / (nu * nu));
+  const double theta = 0.30 / (1 + 1.2 * dStar) + 0.055 * (1 - std::exp(-0.020 * dStar));
+  const double critical = double(criticalBedStress(sand, Real(rhoW), Real(nu * rhoW), Real(g)));
+  EXPECT_NEAR(critical, theta * (grain - rhoW) * g * d, 1e-5 * critical);
+  EXPECT_GT(critical, 0.2);
+  EXPECT_LT(critical, 0.35);
+  RecordProperty("criticalStress", test::figure(critical));
+
+  const Real dx = w.params.spacing;
+  constexpr int kSide = 16, kLayers = 4;
+  for (const double U : {0.5, 0.2}) {
+    ParticleStore ps;
+    for (int layer = -kLayers; layer < kLayers; ++layer)
+      for (int ix = 0; ix < kSide; ++ix)
+        for (int iz = 0; iz < kSide; ++iz) {
+          const MaterialIndex material = layer < 0 ? sandMaterial : waterMaterial;
+          ps.add(Vec3((ix + Real(0.5)) * dx, (layer + Real(0.5)) * dx, (iz + Real(0.5)) * dx),
+                 layer < 0 ? Vec3::Zero() : Vec3(Real(U), 0, 0), w.materials[material].particleMass, material);
+          ps.density.back() = w.materials[material].restDensity;
+          ps.frictionCoefficient.back() = layer < 0 ? Real(1) : Real(0);
+        }
+    UniformGrid grid;
+    grid.build(ps.position, Vec3(-dx, -(kLayers + 1) * dx, -dx), Vec3::Constant((kSide + 2) * dx),
+               w.params.supportRadius);
+    NeighbourLists lists;
+    findNeighbours(grid, ps.position, w.params.supportRadius, lists);
+    DragScratch scratch;
+    applyBedShear(ps, lists, w.kernel, w.materials, Real(rhoW), Real(nu * rhoW), Real(g), Real(1e-4), scratch);
+    std::size_t topEntrained = 0, deeperEntrained = 0, top = 0;
+    for (std::size_t i = 0; i < ps.size(); ++i) {
+      if (ps.material[i] != sandMaterial) continue;
+      const bool isTop = ps.position[i][1] > -dx;
+      top += isTop;
+      (isTop ? topEntrained : deeperEntrained) += ps.frictionCoefficient[i] == 0;
+    }
+    RecordProperty(U > 0.3 ? "topEntrainedFast" : "topEntrainedSlow", int(topEntrained));
+    EXPECT_EQ(deeperEntrained, 0u) << U;
+    EXPECT_EQ(scratch.entrained, topEntrained) << U;
+    if (U > 0.3) EXPECT_EQ(topEntrained, top) << "every top grain under 0.75 Pa";
+    else EXPECT_EQ(topEntrained, 0u) << "none under 0.12 Pa";
+  }
+}
+
 // In a real scene (the first run's wave on its bed and castle, with the drag
 // on), the exchange conserves the momentum of water and sand to rounding, and
 // is the same with one and two threads.
 TEST(Drag, ConservesMomentumAndIsTheSameWithOneAndTwoThreads) {
   World w = test::loadWorld("scenes/first_run.json", {"simulation.interphaseDrag=\"darcyForchheimer\""});
   advanceTo(w, 0.15);  // the wave is on the bed
-  ParticleStore& ps = w.particles;
   auto momentum = [&](const ParticleStore& s) {
     Vec3d sum = Vec3d::Zero();
     for (std::size_t i = 0; i < s.size(); ++i) sum += double(s.mass[i]) * s.velocity[i].cast<double>();
     return sum;
   };
-  double scale = 0;
-  for (std::size_t i = 0; i < ps.size(); ++i) scale += double(ps.mass[i]) * ps.velocity[i].cast<double>().norm();
-  const Vec3d before = momentum(ps);
-  ParticleStore copy = ps;
-  DragScratch scratch;
-  const Real dt = Real(1e-3);
-  const int threads = omp_get_max_threads();
-  omp_set_num_threads(1);
-  applyInterphaseDrag(copy, w.fluidNeighbours, w.kernel, w.materials, w.params.waterDensity, w.params.waterViscosity,
-                      dt, scratch);
-  omp_set_num_threads(2);
-  applyInterphaseDrag(ps, w.fluidNeighbours, w.kernel, w.materials, w.params.waterDensity, w.params.waterViscosity,
-                      dt, scratch);
-  omp_set_num_threads(threads);
-  for (std::size_t i = 0; i < ps.size(); ++i) ASSERT_EQ(ps.velocity[i], copy.velocity[i]);
-  const Vec3d after = momentum(ps);
-  EXPECT_LT((after - before).norm(), 1e-6 * scale);
-  // It acted: some water was slowed against the sand.
-  double exchanged = 0;
-  for (std::size_t i = 0; i < ps.size(); ++i)
-    if (!w.materials[ps.material[i]].isSand && scratch.weightSum[i] > 0)
-      exchanged += double(scratch.momentumChange[i].norm());
-  RecordProperty("exchanged", test::figure(exchanged / scale));
-  EXPECT_GT(exchanged, 1e-3 * scale);
+  // Both laws on the same state.
+  for (const bool bedShear : {false, true}) {
+    ParticleStore ps = w.particles;
+    double scale = 0;
+    for (std::size_t i = 0; i < ps.size(); ++i) scale += double(ps.mass[i]) * ps.velocity[i].cast<double>().norm();
+    const Vec3d before = momentum(ps);
+    ParticleStore copy = ps;
+    DragScratch scratch;
+    const Real dt = Real(1e-3);
+    auto apply = [&](ParticleStore& s) {
+      if (bedShear)
+        applyBedShear(s, w.fluidNeighbours, w.kernel, w.materials, w.params.waterDensity, w.params.waterViscosity,
+                      w.params.gravity.norm(), dt, scratch);
+      else
+        applyInterphaseDrag(s, w.fluidNeighbours, w.kernel, w.materials, w.params.waterDensity,
+                            w.params.waterViscosity, dt, scratch);
+    };
+    const int threads = omp_get_max_threads();
+    omp_set_num_threads(1);
+    apply(copy);
+    omp_set_num_threads(2);
+    apply(ps);
+    omp_set_num_threads(threads);
+    for (std::size_t i = 0; i < ps.size(); ++i) {
+      ASSERT_EQ(ps.velocity[i], copy.velocity[i]) << bedShear;
+      ASSERT_EQ(ps.frictionCoefficient[i], copy.frictionCoefficient[i]) << bedShear;
+    }
+    const Vec3d after = momentum(ps);
+    EXPECT_LT((after - before).norm(), 1e-6 * scale) << bedShear;
+    // It acted: some water was slowed against the sand.
+    double exchanged = 0;
+    for (std::size_t i = 0; i < ps.size(); ++i)
+      if (!w.materials[ps.material[i]].isSand && scratch.weightSum[i] > 0)
+        exchanged += double(scratch.momentumChange[i].norm());
+    RecordProperty(bedShear ? "exchangedBedShear" : "exchanged", test::figure(exchanged / scale));
+    // (The skin friction acts on the bed's tangential flow alone, over one
+    // layer: four orders of magnitude under the pore drag here.)
+    EXPECT_GT(exchanged, (bedShear ? 1e-7 : 1e-3) * scale) << bedShear;
+  }
 }

@@ -40,6 +40,12 @@ TEST(Stages, SceneSettingsAddTheirStages) {
             "neighbours, darcy flow, absorption, sand emission, material laws, density, non-pressure forces, "
             "pressure, velocity, interphase drag, granular stress, wall friction, stickiness, rigid clusters, "
             "positions, emit and remove");
+  // So does the bed's skin friction, its alternative.
+  EXPECT_EQ(stagesOf("scenes/fig1_bunny.json", {"simulation.viscositySolver=explicit", "simulation.xsph=0",
+                                                "simulation.interphaseDrag=\"bedShear\""}),
+            "neighbours, darcy flow, absorption, sand emission, material laws, density, non-pressure forces, "
+            "pressure, velocity, bed shear, granular stress, wall friction, stickiness, rigid clusters, "
+            "positions, emit and remove");
   // The pore pressure follows the pressure solve that it continues into the pores.
   EXPECT_EQ(stagesOf("scenes/fig1_bunny.json", {"simulation.viscositySolver=explicit", "simulation.xsph=0",
                                                 "simulation.effectiveStress=\"terzaghi\""}),

@@ -19,6 +19,8 @@ struct MaterialParams {
   Real oversaturationPressure = 0;  // k_o (Pa): p(S) = k_p S + k_o max(0, S - 1)
   Real emissionThreshold = 0;       // delta_e: surface sand above S = 1 + delta_e emits water
   Real absorptionRate = 0;  // k_abs, 1/s
+  Real bedFriction = 0;    // C_f of the bed-shear law (porous/drag.h)
+  Real grainDiameter = 0;  // d, m: Shields' threshold of the bed-shear law
   Real clusterRange = 0;         // h', m: rigid particles closer than this join one cluster
 };
 

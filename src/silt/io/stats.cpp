@@ -71,6 +71,8 @@ nlohmann::ordered_json frameStats(const World& world, int frame, double wallSeco
                               {{"iterations", world.porePressureReport.iterations},
                                {"residual", world.porePressureReport.residual},
                                {"unknowns", world.porePressureReport.unknowns}}}};
+  // interphaseDrag "bedShear": the sand over Shields' threshold in the last step.
+  j["bedShear"] = {{"entrained", world.interphaseDrag == InterphaseDragLaw::bedShear ? world.drag.entrained : 0}};
   // Which limit chose each step (summed since the start), the last step's
   // limits in seconds (null where none applies) and its Darcy substeps.
   nlohmann::ordered_json boundBy = nlohmann::ordered_json::object(), limits = nlohmann::ordered_json::object();

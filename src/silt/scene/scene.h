@@ -31,6 +31,8 @@ struct MaterialSpec {
   // u_abs, m/s; when > 0, k_abs = u_abs / dx, so the water soaked up per unit
   // of contact area does not depend on the particle spacing.
   double absorptionSpeed = 0;
+  double bedFriction = 0.003;  // C_f: the skin friction rho_w C_f |u| u of water flowing over the bed
+  double grainDiameter = 5e-4;  // d, m: the grains' size in Shields' threshold (porous/drag.h)
   double clusterRange = 0.9;  // h' as a fraction of the support radius h_s
   std::string granularModel = "ld09";  // "ld09" or "druckerPrager" (granular/plastic_stress.h)
 };
@@ -112,7 +114,7 @@ struct SimulationSpec {
   double granularTolerance = 0.01;  // druckerPrager: mean sqrt(J2(D)) of static sand, 1/s, at which the stress solve stops
   int granularIterations = 50;      // druckerPrager: iteration cap per step
   std::string granularAcceleration = "none";  // druckerPrager: "none" (plain projected Jacobi) or "nesterov"
-  std::string interphaseDrag = "none";  // "none" or "darcyForchheimer" (porous/drag.h)
+  std::string interphaseDrag = "none";  // "none", "darcyForchheimer" or "bedShear" (porous/drag.h)
   std::string effectiveStress = "none";  // "none" or "terzaghi" (porous/pore_pressure.h)
   double porePressureTolerance = 1e-3;  // terzaghi: |r| / |b| at which the pore-pressure solve stops
   int porePressureIterations = 200;     // terzaghi: iteration cap per step

@@ -61,10 +61,12 @@ const std::vector<KeySpec<SimulationSpec>>& simulationKeys() {
        "sand with `\"granularModel\": \"druckerPrager\"`: `\"none\"` runs the stress solve's projected Jacobi "
        "iterations plain; `\"nesterov\"` accelerates them (restarted when the residual grows), and diverged where "
        "water soaks a dry bed (docs/model.md, \"Sand that fails by stress\")"},
-      {"interphaseDrag", "–", &S::interphaseDrag, 0, 0, "", {"none", "darcyForchheimer"},
+      {"interphaseDrag", "–", &S::interphaseDrag, 0, 0, "", {"none", "darcyForchheimer", "bedShear"},
        "momentum exchange between free water and sand: `\"darcyForchheimer\"`, the Darcy drag μ_w/K with "
        "Ergun's inertial term, per pair of water and sand particles, so that water flowing over and into sand "
-       "carries it (docs/model.md, \"Drag between water and sand\"); `\"none\"`, LD09's coupling by pressure alone"},
+       "carries it; `\"bedShear\"`, the skin friction τ_b = ρ_w C_f u² of water flowing over a bed at u (C_f the sand's "
+       "`bedFriction`), on each water particle's share of the bed's area (docs/model.md, \"Drag between water and "
+       "sand\"); `\"none\"`, LD09's coupling by pressure alone"},
       {"effectiveStress", "–", &S::effectiveStress, 0, 0, "", {"none", "terzaghi"},
        "`\"terzaghi\"`: the sand's friction and yield read the effective pressure p − p_w, p_w the pressure of the "
        "water in saturated pores, solved each step from Darcy's law (steady seepage: hydrostatic at rest), so "
@@ -141,6 +143,15 @@ const std::vector<KeySpec<MaterialSpec>>& materialKeys() {
        "strength depends on the step). `druckerPrager`: a rigid-plastic stress with memory, solved each step "
        "within the Drucker–Prager surface √J2 ≤ sin φ p + cos φ c, independent of the step (docs/model.md, \"Sand "
        "that fails by stress\"). All sand materials of a scene use one model",
+       nullptr, true},
+      {"bedFriction", "–", &M::bedFriction, 0, 1, "[0, 1]", {},
+       "sand only, with `interphaseDrag` `\"bedShear\"`: C_f, the bed's skin friction coefficient in τ_b = ρ_w C_f "
+       "u² (0.002–0.005 for sand beds in open-channel flow)",
+       nullptr, true},
+      {"grainDiameter", "m", &M::grainDiameter, 1e-6, 0.1, "[1e-6, 0.1]", {},
+       "sand only, with `interphaseDrag` `\"bedShear\"`: d, the grains' diameter. Where the bed's shear stress "
+       "passes Shields' threshold θ_c (ρ_g − ρ_w) g d (θ_c from d, Soulsby & Whitehouse 1997), the top sand is "
+       "entrained: it loses its cohesion and friction for the step",
        nullptr, true},
       {"clusterRange", "–", &M::clusterRange, 0.3, 1, "[0.3, 1]", {},
        "sand only, `ld09`: h' as a fraction of h_s. Rigid sand particles closer than h' move as one rigid cluster", nullptr,

@@ -190,7 +190,9 @@ World buildWorld(const Scene& sceneIn, bool settle) {
   world.plasticSettings.tolerance = Real(scene.simulation.granularTolerance);
   world.plasticSettings.maxIterations = scene.simulation.granularIterations;
   world.plasticSettings.accelerate = scene.simulation.granularAcceleration == "nesterov";
-  world.interphaseDrag = scene.simulation.interphaseDrag == "darcyForchheimer";
+  world.interphaseDrag = scene.simulation.interphaseDrag == "darcyForchheimer" ? InterphaseDragLaw::darcyForchheimer
+                         : scene.simulation.interphaseDrag == "bedShear"       ? InterphaseDragLaw::bedShear
+                                                                               : InterphaseDragLaw::none;
   world.effectiveStress = scene.simulation.effectiveStress == "terzaghi";
   world.porePressureSettings.tolerance = Real(scene.simulation.porePressureTolerance);
   world.porePressureSettings.maxIterations = scene.simulation.porePressureIterations;
@@ -210,6 +212,8 @@ World buildWorld(const Scene& sceneIn, bool settle) {
       mp.law.liquefies = !world.effectiveStress;  // Terzaghi's p_w weakens saturated sand in its place
       mp.porosity = Real(m.porosity);
       mp.permeability = Real(m.permeability);
+      mp.bedFriction = Real(m.bedFriction);
+      mp.grainDiameter = Real(m.grainDiameter);
       mp.capillaryPressure = Real(m.capillaryPressure);
       // A rate per water particle soaks a contact layer about dx thick, so the
       // flux per unit area goes as k_abs dx; u_abs / dx keeps it fixed.

@@ -277,6 +277,18 @@ class InterphaseDragStage final : public Stage {
   }
 };
 
+// The skin friction of water flowing over sand on v* (porous/drag.h, "bedShear"),
+// before the sand stages, which then see the traction the water gave the bed.
+class BedShearStage final : public Stage {
+ public:
+  const char* name() const override { return "bed shear"; }
+  double StageTimes::*timeSlot() const override { return &StageTimes::porous; }
+  void run(World& world, Real dt) override {
+    applyBedShear(world.particles, world.fluidNeighbours, world.kernel, world.materials, world.params.waterDensity,
+                  world.params.waterViscosity, world.params.gravity.norm(), dt, world.drag);
+  }
+};
+
 // Sand on v* (docs/model.md): the rigid test and the frictional stress come
 // first, so that the wall's braking of a block's bottom layer does not read as
 // shear and break a sliding block apart.
@@ -398,7 +410,9 @@ StageList buildStages(const World& world, bool settling) {
   add(PressureStage{});
   if (world.hasSand && world.effectiveStress) add(PorePressureStage{});
   add(VelocityStage{});
-  if (world.hasSand && hasWater && world.interphaseDrag) add(InterphaseDragStage{});
+  if (world.hasSand && hasWater && world.interphaseDrag == InterphaseDragLaw::darcyForchheimer)
+    add(InterphaseDragStage{});
+  if (world.hasSand && hasWater && world.interphaseDrag == InterphaseDragLaw::bedShear) add(BedShearStage{});
   if (world.hasSand && world.plasticSand) {
     // The walls' friction first: the stress solve then spreads its impulse
     // over the sand that the stress holds together.

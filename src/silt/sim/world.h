@@ -103,7 +103,7 @@ struct World {
   PlasticStressSettings plasticSettings;  // simulation.granularTolerance, granularIterations
   PlasticStressReport plasticReport;      // the last step's
   bool hasStickyWalls = false;  // a boundary with stickiness > 0
-  bool interphaseDrag = false;  // simulation.interphaseDrag is "darcyForchheimer"
+  InterphaseDragLaw interphaseDrag = InterphaseDragLaw::none;  // simulation.interphaseDrag
   bool effectiveStress = false;  // simulation.effectiveStress is "terzaghi"
   PorePressureSettings porePressureSettings;  // simulation.porePressureTolerance, porePressureIterations
   PorePressureReport porePressureReport;      // the last step's
