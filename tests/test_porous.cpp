@@ -513,3 +513,69 @@ TEST(Drag, ConservesMomentumAndIsTheSameWithOneAndTwoThreads) {
     EXPECT_GT(exchanged, (bedShear ? 1e-7 : 1e-3) * scale) << bedShear;
   }
 }
+
+// Bed load. Water 3 cm deep released at 0.8 m/s over a flat bed 1.5 cm deep
+// (tests/data/bed_channel.json: a 60 cm channel, a 2 cm slice whose side faces
+// slip, absorption off so the bed stays as it is), with `bedShear`. Every 10 ms
+// from 0.05 s to 0.25 s, over the middle third of the channel: the sand's
+// volume flux per unit width, q = (1 - phi) sum V u_x / (L W), against
+// Meyer-Peter & Mueller (1948), q = 8 (theta - theta_c)^1.5 sqrt((s - 1) g d^3),
+// with theta from the skin friction of the model's own near-bed water
+// (its first layer over the bed). Bed-load laws fitted to the same flume data
+// differ by a factor of 2 (Wong & Parker 2006 refit MPM's data with half its
+// coefficient), so the gate is the mean flux within a factor 2 of MPM's, for
+// both granular models. Without the bed shear no sand moves (the flux is under
+// a hundredth of MPM's).
+TEST(Validation, BedShearCarriesSandAtTheBedLoadRate) {
+  for (const char* law : {"bedShear", "none"})
+    for (const char* model : {"ld09", "druckerPrager"}) {
+      if (std::string(law) == "none" && std::string(model) == "druckerPrager") continue;
+      World w = test::loadWorld("tests/data/bed_channel.json",
+                                {std::string("simulation.interphaseDrag=\"") + law + "\"",
+                                 std::string("materials.sand.granularModel=\"") + model + "\""});
+      MaterialIndex sandMaterial = 0;
+      for (std::size_t k = 0; k < w.materials.size(); ++k)
+        if (w.materials[k].isSand) sandMaterial = MaterialIndex(k);
+      const MaterialParams& sand = w.materials[sandMaterial];
+      const double dx = double(w.params.spacing), width = 0.02, length = 0.2, bedTop = 0.015;
+      const double phi = double(sand.porosity), rhoW = double(w.params.waterDensity), g = 9.81;
+      const double d = double(sand.grainDiameter), s = double(sand.restDensity) / (1 - phi) / rhoW;
+      const double critical = double(criticalBedStress(sand, w.params.waterDensity, w.params.waterViscosity, Real(g)));
+      double modelFlux = 0, lawFlux = 0;
+      int samples = 0;
+      for (double t = 0.05; t <= 0.25 + 1e-9; t += 0.01) {
+        advanceTo(w, t);
+        const ParticleStore& ps = w.particles;
+        double sandSum = 0, waterSpeed = 0;
+        int water = 0;
+        for (std::size_t i = 0; i < ps.size(); ++i) {
+          const double x = double(ps.position[i][0]), y = double(ps.position[i][1]);
+          if (x < 0.2 || x > 0.2 + length) continue;
+          if (w.materials[ps.material[i]].isSand) {
+            sandSum += double(ps.velocity[i][0]);
+          } else if (y < bedTop + dx) {
+            waterSpeed += double(ps.velocity[i][0]);
+            ++water;
+          }
+        }
+        ASSERT_GT(water, 0);
+        waterSpeed /= water;
+        const double stress = rhoW * double(sand.bedFriction) * waterSpeed * waterSpeed;
+        const double excess = std::max(0.0, (stress - critical) / ((s - 1) * rhoW * g * d));  // theta - theta_c
+        lawFlux += 8 * std::pow(excess, 1.5) * std::sqrt((s - 1) * g * d * d * d);
+        modelFlux += (1 - phi) * sandSum * dx * dx * dx / (length * width);
+        ++samples;
+      }
+      modelFlux /= samples;
+      lawFlux /= samples;
+      const std::string name = std::string(law) + "_" + model;
+      RecordProperty(name + "_fluxOverMPM", test::figure(modelFlux / lawFlux));
+      ASSERT_GT(lawFlux, 0) << "the flow is over Shields' threshold";
+      if (std::string(law) == "bedShear") {
+        EXPECT_GT(modelFlux, 0.5 * lawFlux) << name;
+        EXPECT_LT(modelFlux, 2.0 * lawFlux) << name;
+      } else {
+        EXPECT_LT(std::abs(modelFlux), 0.01 * lawFlux) << name;
+      }
+    }
+}
