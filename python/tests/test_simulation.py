@@ -172,3 +172,20 @@ def test_stats_are_the_stats_jsonl_line_of_the_state_now(cli_run):
     water = stats["water"]
     assert water["total"] == pytest.approx(water["free"] + water["stored"], rel=1e-12)
     assert water["drained"] == 0
+
+
+def test_bed_shear_from_a_script_carries_the_bed():
+    # interphaseDrag "bedShear" through the module's overrides: water released
+    # at 0.8 m/s over a flat bed entrains its top grains (stats), whose layer
+    # then moves along the flow; without it the bed stays.
+    channel = REPO / "tests" / "data" / "bed_channel.json"
+    moved = {}
+    for law in ("bedShear", "none"):
+        sim = silt.Simulation(silt.load_scene(channel, overrides={"simulation.interphaseDrag": law}), threads=2)
+        sim.advance_to(0.15)
+        p = sim.particles
+        top = (p["material"] == 1) & (p["position"][:, 1] > 0.01)  # the bed's top layer
+        moved[law] = float(p["velocity"][top, 0].mean())
+        entrained = sim.stats["bedShear"]["entrained"]
+        assert (entrained > 0) == (law == "bedShear"), (law, entrained)
+    assert moved["bedShear"] > 10 * abs(moved["none"]), moved
