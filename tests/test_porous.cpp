@@ -329,6 +329,41 @@ TEST(Drag, APairExchangesMomentumAtTheDarcyForchheimerRate) {
   EXPECT_EQ(two.velocity[water][1], 0);
 }
 
+namespace {
+
+// A lattice patch for the bed-shear tests: kSide x kSide columns of Delta x,
+// kLayers layers of sand at rest under kLayers of water moving at
+// waterVelocity (the bed's top face at y = 0), at rest density, with its
+// neighbour lists. The sand's friction coefficient is set to 1, so that an
+// entrained grain shows as 0.
+struct BedPatch {
+  ParticleStore particles;
+  NeighbourLists lists;
+  MaterialIndex water = 0, sand = 0;
+};
+BedPatch bedPatch(const World& w, int side, int layers, const Vec3& waterVelocity) {
+  BedPatch patch;
+  for (std::size_t k = 0; k < w.materials.size(); ++k)
+    (w.materials[k].isSand ? patch.sand : patch.water) = MaterialIndex(k);
+  const Real dx = w.params.spacing;
+  ParticleStore& ps = patch.particles;
+  for (int layer = -layers; layer < layers; ++layer)
+    for (int ix = 0; ix < side; ++ix)
+      for (int iz = 0; iz < side; ++iz) {
+        const MaterialIndex material = layer < 0 ? patch.sand : patch.water;
+        ps.add(Vec3((ix + Real(0.5)) * dx, (layer + Real(0.5)) * dx, (iz + Real(0.5)) * dx),
+               layer < 0 ? Vec3::Zero() : waterVelocity, w.materials[material].particleMass, material);
+        ps.density.back() = w.materials[material].restDensity;
+        ps.frictionCoefficient.back() = layer < 0 ? Real(1) : Real(0);
+      }
+  UniformGrid grid;
+  grid.build(ps.position, Vec3(-dx, -(layers + 1) * dx, -dx), Vec3::Constant((side + 2) * dx), w.params.supportRadius);
+  findNeighbours(grid, ps.position, w.params.supportRadius, patch.lists);
+  return patch;
+}
+
+}  // namespace
+
 // Water sliding at U over a sand bed at rest loses momentum at the skin
 // friction law tau_b = rho_w C_f U^2: over the bed's interior (two kernel
 // radii from the patch's edges) the force per unit of bed area is that within
@@ -337,30 +372,13 @@ TEST(Drag, APairExchangesMomentumAtTheDarcyForchheimerRate) {
 // and water moving straight at the bed feels none of it.
 TEST(Drag, BedShearSlowsWaterOverABedAtTheSkinFrictionLaw) {
   World w = test::loadWorld("scenes/first_run.json", {"simulation.interphaseDrag=\"bedShear\""});
-  MaterialIndex waterMaterial = 0, sandMaterial = 0;
-  for (std::size_t k = 0; k < w.materials.size(); ++k)
-    (w.materials[k].isSand ? sandMaterial : waterMaterial) = MaterialIndex(k);
   const Real dx = w.params.spacing;
   constexpr int kSide = 24, kLayers = 4, kEdge = 4;  // kEdge columns = 2 h_s, h_s = 2 dx
   const double U = 0.5, dt = 1e-4;
-  auto patch = [&](const Vec3& waterVelocity) {
-    ParticleStore ps;
-    for (int layer = -kLayers; layer < kLayers; ++layer)
-      for (int ix = 0; ix < kSide; ++ix)
-        for (int iz = 0; iz < kSide; ++iz) {
-          const MaterialIndex material = layer < 0 ? sandMaterial : waterMaterial;
-          ps.add(Vec3((ix + Real(0.5)) * dx, (layer + Real(0.5)) * dx, (iz + Real(0.5)) * dx),
-                 layer < 0 ? Vec3::Zero() : waterVelocity, w.materials[material].particleMass, material);
-          ps.density.back() = w.materials[material].restDensity;
-        }
-    return ps;
-  };
-  ParticleStore ps = patch(Vec3(Real(U), 0, 0));
-  UniformGrid grid;
-  grid.build(ps.position, Vec3(-dx, -(kLayers + 1) * dx, -dx), Vec3::Constant((kSide + 2) * dx),
-             w.params.supportRadius);
-  NeighbourLists lists;
-  findNeighbours(grid, ps.position, w.params.supportRadius, lists);
+  const BedPatch patch = bedPatch(w, kSide, kLayers, Vec3(Real(U), 0, 0));
+  const ParticleStore& ps = patch.particles;
+  const NeighbourLists& lists = patch.lists;
+  const MaterialIndex sandMaterial = patch.sand;
   auto interior = [&](std::size_t i) {
     const double x = double(ps.position[i][0] / dx), z = double(ps.position[i][2] / dx);
     return x > kEdge && x < kSide - kEdge && z > kEdge && z < kSide - kEdge;
@@ -396,7 +414,7 @@ TEST(Drag, BedShearSlowsWaterOverABedAtTheSkinFrictionLaw) {
   EXPECT_LT((momentum(moved) - before).norm(), 1e-6 * scale);
 
   // Straight at the bed: no tangential velocity in the interior, no friction there.
-  ParticleStore falling = patch(Vec3(0, Real(-U), 0));
+  const ParticleStore falling = bedPatch(w, kSide, kLayers, Vec3(0, Real(-U), 0)).particles;
   ParticleStore fallen = falling;
   applyBedShear(fallen, lists, w.kernel, w.materials, w.params.waterDensity, w.params.waterViscosity,
                 w.params.gravity.norm(), Real(dt), scratch);
@@ -430,23 +448,10 @@ TEST(Drag, BedShearEntrainsTheTopGrainsAboveShieldsThreshold) {
   const Real dx = w.params.spacing;
   constexpr int kSide = 16, kLayers = 4;
   for (const double U : {0.5, 0.2}) {
-    ParticleStore ps;
-    for (int layer = -kLayers; layer < kLayers; ++layer)
-      for (int ix = 0; ix < kSide; ++ix)
-        for (int iz = 0; iz < kSide; ++iz) {
-          const MaterialIndex material = layer < 0 ? sandMaterial : waterMaterial;
-          ps.add(Vec3((ix + Real(0.5)) * dx, (layer + Real(0.5)) * dx, (iz + Real(0.5)) * dx),
-                 layer < 0 ? Vec3::Zero() : Vec3(Real(U), 0, 0), w.materials[material].particleMass, material);
-          ps.density.back() = w.materials[material].restDensity;
-          ps.frictionCoefficient.back() = layer < 0 ? Real(1) : Real(0);
-        }
-    UniformGrid grid;
-    grid.build(ps.position, Vec3(-dx, -(kLayers + 1) * dx, -dx), Vec3::Constant((kSide + 2) * dx),
-               w.params.supportRadius);
-    NeighbourLists lists;
-    findNeighbours(grid, ps.position, w.params.supportRadius, lists);
+    BedPatch patch = bedPatch(w, kSide, kLayers, Vec3(Real(U), 0, 0));
+    ParticleStore& ps = patch.particles;
     DragScratch scratch;
-    applyBedShear(ps, lists, w.kernel, w.materials, Real(rhoW), Real(nu * rhoW), Real(g), Real(1e-4), scratch);
+    applyBedShear(ps, patch.lists, w.kernel, w.materials, Real(rhoW), Real(nu * rhoW), Real(g), Real(1e-4), scratch);
     std::size_t topEntrained = 0, deeperEntrained = 0, top = 0;
     for (std::size_t i = 0; i < ps.size(); ++i) {
       if (ps.material[i] != sandMaterial) continue;
