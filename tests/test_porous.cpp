@@ -418,8 +418,11 @@ TEST(Drag, BedShearSlowsWaterOverABedAtTheSkinFrictionLaw) {
   ParticleStore fallen = falling;
   applyBedShear(fallen, lists, w.kernel, w.materials, w.params.waterDensity, w.params.waterViscosity,
                 w.params.gravity.norm(), Real(dt), scratch);
-  for (std::size_t i = 0; i < falling.size(); ++i)
-    if (interior(i)) EXPECT_LT(double((fallen.velocity[i] - falling.velocity[i]).norm()), 1e-3 * U * 1e-3) << i;
+  for (std::size_t i = 0; i < falling.size(); ++i) {
+    if (interior(i)) {
+      EXPECT_LT(double((fallen.velocity[i] - falling.velocity[i]).norm()), 1e-3 * U * 1e-3) << i;
+    }
+  }
 }
 
 // Shields' threshold (Soulsby & Whitehouse 1997) for the first run's sand

@@ -10,15 +10,19 @@ namespace {
 // neighbours i lost, in the shares pairWeight(i, j) / weightSum_i of pass 1
 // (the same expression from both sides, so the shares sum to the change).
 // Then the new velocities replace the old. The sand's slots of momentumChange
-// get what each sand particle received.
-template <class PairWeight>
-void giveToSand(ParticleStore& particles, const NeighbourLists& neighbours, const std::vector<MaterialParams>& materials,
-                PairWeight&& pairWeight, DragScratch& scratch) {
+// get what each sand particle received, and received(j, gained), which may
+// change j's own columns only, says whether to count j (returns 0 or 1);
+// the count is returned.
+template <class PairWeight, class Received>
+std::size_t giveToSand(ParticleStore& particles, const NeighbourLists& neighbours,
+                       const std::vector<MaterialParams>& materials, PairWeight&& pairWeight, Received&& received,
+                       DragScratch& scratch) {
   const std::size_t n = particles.size();
   const Vec3* v = particles.velocity.data();
   const Real* m = particles.mass.data();
   const MaterialIndex* mat = particles.material.data();
-#pragma omp parallel for schedule(dynamic, 256)
+  std::size_t counted = 0;
+#pragma omp parallel for schedule(dynamic, 256) reduction(+ : counted)
   for (std::size_t j = 0; j < n; ++j) {
     if (!materials[mat[j]].isSand) continue;
     Vec3 gained = Vec3::Zero();
@@ -29,9 +33,11 @@ void giveToSand(ParticleStore& particles, const NeighbourLists& neighbours, cons
     }
     scratch.velocity[j] = v[j] + gained / m[j];
     scratch.momentumChange[j] = gained;  // what the sand received (its own slot, unused by pass 1)
+    counted += received(j, gained);
   }
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < n; ++i) particles.velocity[i] = scratch.velocity[i];
+  return counted;
 }
 
 }  // namespace
@@ -87,7 +93,8 @@ void applyInterphaseDrag(ParticleStore& particles, const NeighbourLists& neighbo
     scratch.weightSum[i] = weightSum;
     scratch.momentumChange[i] = m[i] * (scratch.velocity[i] - v[i]);
   }
-  giveToSand(particles, neighbours, materials, pairWeight, scratch);
+  giveToSand(
+      particles, neighbours, materials, pairWeight, [](std::size_t, const Vec3&) { return std::size_t(0); }, scratch);
 }
 
 Real criticalBedStress(const MaterialParams& sand, Real waterDensity, Real waterViscosity, Real gravity) {
@@ -149,28 +156,20 @@ void applyBedShear(ParticleStore& particles, const NeighbourLists& neighbours, c
     scratch.weightSum[i] = weightSum;
     scratch.momentumChange[i] = m[i] * change;
   }
-  giveToSand(particles, neighbours, materials, pairWeight, scratch);
-
-  // Shields (5): tau_j from the momentum j received, over its face.
-  scratch.bedStress.assign(n, 0);
+  // Shields (5), in the sand's pass: tau_j from the momentum j received, over its face.
   std::vector<Real>& threshold = scratch.criticalStress;
   threshold.assign(materials.size(), 0);
   for (std::size_t k = 0; k < materials.size(); ++k)
     if (materials[k].isSand) threshold[k] = criticalBedStress(materials[k], waterDensity, waterViscosity, gravity);
-  std::size_t entrained = 0;
-#pragma omp parallel for schedule(static) reduction(+ : entrained)
-  for (std::size_t j = 0; j < n; ++j) {
-    if (!materials[mat[j]].isSand) continue;
-    const Vec3& received = scratch.momentumChange[j];
-    if (received.isZero(0)) continue;
+  auto entrain = [&](std::size_t j, const Vec3& received) -> std::size_t {
+    if (received.isZero(0)) return 0;
     const Real face = std::cbrt((m[j] / rho[j]) * (m[j] / rho[j]));
-    scratch.bedStress[j] = received.norm() / (dt * face);
-    if (scratch.bedStress[j] <= threshold[mat[j]]) continue;
+    if (received.norm() / (dt * face) <= threshold[mat[j]]) return 0;
     particles.cohesion[j] = 0;
     particles.frictionCoefficient[j] = 0;
-    ++entrained;
-  }
-  scratch.entrained = entrained;
+    return 1;
+  };
+  scratch.entrained = giveToSand(particles, neighbours, materials, pairWeight, entrain, scratch);
 }
 
 }  // namespace silt

@@ -82,7 +82,6 @@ struct DragScratch {
   std::vector<Vec3> velocity;       // the velocities after the exchange
   std::vector<Real> weightSum;      // water: the sum of its sand neighbours' pair weights (0: no exchange)
   std::vector<Vec3> momentumChange;  // water: m_i (v_i' - v_i); sand: the momentum it received
-  std::vector<Real> bedStress;       // bedShear, sand: tau_j, Pa (0 where no water flows over it)
   std::vector<Real> criticalStress;  // bedShear: tau_c of (5) per material (0 for water)
   std::size_t entrained = 0;         // bedShear: sand particles over Shields' threshold in the last step
 };
