@@ -52,7 +52,10 @@ std::pair<std::string, std::uint64_t> damBreakWithThreads(const std::vector<std:
 // least 5 times longer than WCSPH's acoustic CFL in the same scene.
 TEST(Dfsph, DamBreakHoldsItsDensityWithLongerSteps) {
   World dfsph = test::loadWorld("scenes/dam_break.json", kDamBreak);
-  World wcsph = test::loadWorld("scenes/dam_break.json", {"simulation.particleSpacing=0.005"});
+  // The reference names its solvers, so that SILT_TEST_SET's DFSPH settings do not turn it into DFSPH.
+  World wcsph = test::loadWorld("scenes/dam_break.json", {"simulation.particleSpacing=0.005",
+                                                          "simulation.pressureSolver=wcsph",
+                                                          "simulation.viscositySolver=explicit"});
   ASSERT_STREQ(dfsph.pressureSolver->name(), "dfsph");
   ASSERT_STREQ(wcsph.pressureSolver->name(), "wcsph");
   const std::size_t n = dfsph.particles.size();
