@@ -81,6 +81,7 @@ double diffuseStoredWater(ParticleStore& particles, const NeighbourLists& neighb
   scratch.potential.resize(n);
   scratch.limiter.resize(n);
   scratch.change.resize(n);
+  scratch.unlimitedNet.resize(n);
   scratch.active.resize(n);
   scratch.drainFlux.assign(n, 0);
   scratch.drained.assign(n, 0);
@@ -113,9 +114,14 @@ double diffuseStoredWater(ParticleStore& particles, const NeighbourLists& neighb
   scratch.pairFlux.resize(neighbours.index.size());
   // Dynamic: only sand (or the interface) works here, and the Morton order groups it,
   // so equal index ranges would be unequal work. Each iteration writes only its own particle.
-#pragma omp parallel for schedule(dynamic, 256)
+  // Whether any donor is limited (alpha_i < 1). Where none is, every pair's
+  // limited flux is its flux, and pass 2 reduces to the net that pass 1
+  // summed in the same order (the same bits), so it is skipped.
+  int anyLimited = 0;
+#pragma omp parallel for schedule(dynamic, 256) reduction(| : anyLimited)
   for (std::size_t i = 0; i < n; ++i) {
     Real out = 0;
+    double net = 0;
     // Fluid particles hold no stored water, and a dry sand particle with only
     // dry neighbours (most of a dry pile) has only dry pairs: neither
     // exchanges anything, and their list slots are never read.
@@ -126,6 +132,7 @@ double diffuseStoredWater(ParticleStore& particles, const NeighbourLists& neighb
     scratch.active[i] = wet;
     if (!wet) {
       scratch.limiter[i] = 1;
+      scratch.unlimitedNet[i] = 0;
       continue;
     }
     // Both sides of an exchanging pair are active (a wet particle makes its
@@ -139,7 +146,9 @@ double diffuseStoredWater(ParticleStore& particles, const NeighbourLists& neighb
       const Real q = scratch.conductance[k] != 0 ? pairFlux(i, j, k) : Real(0);
       scratch.pairFlux[k] = q;
       out += std::max(Real(0), q);
+      if (q != 0) net += double(q);  // pass 2's sum with every alpha = 1
     }
+    scratch.unlimitedNet[i] = net;
     // Outflow into draining faces, p = 0 behind them (outflow only: a drain gives no water).
     const MaterialParams& mi = materials[mat[i]];
     Real drain = 0;
@@ -163,6 +172,7 @@ double diffuseStoredWater(ParticleStore& particles, const NeighbourLists& neighb
     out += drain;
     const double available = particles.storedWater[i];
     scratch.limiter[i] = double(out) * dt > available ? Real(available / (double(out) * dt)) : Real(1);
+    anyLimited |= scratch.limiter[i] < 1 ? 1 : 0;
   }
   // Pass 2: the limited, antisymmetric exchange (gather).
 #pragma omp parallel for schedule(dynamic, 256)
@@ -172,9 +182,13 @@ double diffuseStoredWater(ParticleStore& particles, const NeighbourLists& neighb
       scratch.change[i] = 0;
       continue;
     }
-    for (std::uint32_t k = neighbours.begin(i); k < neighbours.end(i); ++k) {
-      const Real q = scratch.pairFlux[k];
-      if (q != 0) net += double(q > 0 ? scratch.limiter[i] * q : scratch.limiter[neighbours.index[k]] * q);
+    if (anyLimited) {
+      for (std::uint32_t k = neighbours.begin(i); k < neighbours.end(i); ++k) {
+        const Real q = scratch.pairFlux[k];
+        if (q != 0) net += double(q > 0 ? scratch.limiter[i] * q : scratch.limiter[neighbours.index[k]] * q);
+      }
+    } else {
+      net = scratch.unlimitedNet[i];
     }
     scratch.drained[i] = double(dt) * double(scratch.limiter[i] * scratch.drainFlux[i]);
     scratch.change[i] = -double(dt) * net - scratch.drained[i];

@@ -17,6 +17,7 @@ struct PorousScratch {
   std::vector<Real> potential;   // Phi_i = k_p S_i + k_o max(0, S_i - 1) + p_w,i - rho_w g . x_i
   std::vector<Real> limiter;     // alpha_i = min(1, m_f / (dt Out_i))
   std::vector<double> change;  // double, so that the antisymmetric exchange sums to zero to rounding
+  std::vector<double> unlimitedNet;  // sum_j Q_ij per particle, the net outflow where no donor is limited
   std::vector<Real> pairFlux;  // Q_ij per neighbour-list slot, computed once per exchange
   // Per neighbour-list slot of a sand pair, what only the positions set:
   // -rho_w (2 Kbar / mu_w) V_i V_j (x_ij . grad W) / (r^2 + 0.01 h^2). Computed
