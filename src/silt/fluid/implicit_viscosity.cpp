@@ -21,7 +21,8 @@ void ImplicitViscositySolver::multiply(const ParticleStore& ps, const NeighbourL
     const Vec3 ui = u[i], xi = x[i];
     out[i] = ps.mass[i] * ui - fourWaySum(neighbours.begin(i), neighbours.end(i), Vec3::Zero().eval(),
                                           [&](std::uint32_t k) {
-                                            return (pairTerm_[k] * (ui - u[j[k]]).dot(xi - x[j[k]])).eval();
+                                            const Vec3 xij = xi - x[j[k]];
+                                            return ((pairScale_[k] * (ui - u[j[k]]).dot(xij)) * xij).eval();
                                           });
   }
 }
@@ -31,7 +32,7 @@ void ImplicitViscositySolver::apply(ParticleStore& ps, const NeighbourLists& nei
                                     Real smoothingLength, Real dt, ViscositySolveReport& report) {
   const std::size_t n = ps.size();
   report = {};
-  pairTerm_.resize(neighbours.index.size());
+  pairScale_.resize(neighbours.index.size());
   inverseDiagonal_.resize(n);
   solution_.resize(n);
   product_.resize(n);
@@ -46,12 +47,13 @@ void ImplicitViscositySolver::apply(ParticleStore& ps, const NeighbourLists& nei
   // The pair terms, the diagonal blocks, the start x_0 = v* and r_0 = b - A x_0.
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < n; ++i) {
-    Mat3 diagonal = m[i] * Mat3::Identity();
+    // The diagonal block m_i I - sum_j c_ij x_ij x_ij^T is symmetric: its six entries.
+    Real xx = 0, yy = 0, zz = 0, xy = 0, xz = 0, yz = 0;
     const Vec3 start = ps.velocity[i] + dt * ps.acceleration[i];
     for (std::uint32_t k = neighbours.begin(i); k < neighbours.end(i); ++k) {
       const std::uint32_t j = neighbours.index[k];
       if (j == i) {
-        pairTerm_[k] = Vec3::Zero();
+        pairScale_[k] = 0;
         continue;
       }
       const Vec3 xij = x[i] - x[j];
@@ -61,9 +63,18 @@ void ImplicitViscositySolver::apply(ParticleStore& ps, const NeighbourLists& nei
           dt * kViscosityFactor *
           pairViscosity(nu[i], materials[mat[i]].isSand, nu[j], materials[mat[j]].isSand) * m[i] * m[j] /
           (pairDensity * (r2 + epsilon));
-      pairTerm_[k] = coefficient * kernel.gradient(xij, std::sqrt(r2));
-      diagonal -= pairTerm_[k] * xij.transpose();
+      const Real c = coefficient * kernel.derivativeOverR(std::sqrt(r2));
+      pairScale_[k] = c;
+      const Vec3 cx = c * xij;
+      xx += cx[0] * xij[0];
+      yy += cx[1] * xij[1];
+      zz += cx[2] * xij[2];
+      xy += cx[0] * xij[1];
+      xz += cx[0] * xij[2];
+      yz += cx[1] * xij[2];
     }
+    Mat3 diagonal;
+    diagonal << m[i] - xx, -xy, -xz, -xy, m[i] - yy, -yz, -xz, -yz, m[i] - zz;
     inverseDiagonal_[i] = diagonal.inverse();
     solution_[i] = start;
   }

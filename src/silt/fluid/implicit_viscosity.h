@@ -26,12 +26,15 @@ class ImplicitViscositySolver final : public ViscositySolver {
              ViscositySolveReport& report) override;
 
  private:
-  // (A u)_i for the pair terms held in pairTerm_.
+  // (A u)_i for the pair terms held in pairScale_.
   void multiply(const ParticleStore& particles, const NeighbourLists& neighbours, const std::vector<Vec3>& u,
                 std::vector<Vec3>& out) const;
 
   ViscositySolverSettings settings_;
-  std::vector<Vec3> pairTerm_;         // per neighbour slot: dt K nu_ij m_i m_j / rho_ij / (r^2 + eps) grad W_ij
+  // Per neighbour slot, dt K nu_ij m_i m_j / rho_ij / (r^2 + eps) (dW/dr)/r: the
+  // pair's term is this times x_ij (grad W_ij = (dW/dr)/r x_ij), which the
+  // product forms from the positions it reads anyway; 4 bytes a slot, not 12.
+  std::vector<Real> pairScale_;
   std::vector<Mat3> inverseDiagonal_;  // per particle: the inverse of A's 3x3 diagonal block
   std::vector<Vec3> solution_, product_;
   ConjugateGradientScratch<Vec3> solver_;
