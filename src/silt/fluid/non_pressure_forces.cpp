@@ -31,10 +31,13 @@ void computeNonPressureAccelerations(ParticleStore& particles, const NeighbourLi
       const std::uint32_t j = neighbours.index[k];
       if (j == i) continue;
       const Vec3 xij = xi - x[j];
+      const Real vDotX = (vi - v[j]).dot(xij);
+      // With the viscosity solved implicitly, only approaching pairs have a term
+      // here: the others skip the kernel.
+      if (!params.laplacianViscosity && !(alphaTerm > 0 && vDotX < 0)) continue;
       const Real r2 = xij.squaredNorm();
       const Vec3 gradW = kernel.gradient(xij, std::sqrt(r2));
       const Real deltaJ = rho[j] / m[j];  // number density (Solenthaler & Pajarola 2008)
-      const Real vDotX = (vi - v[j]).dot(xij);
       // Laplacian viscosity with the pair's kinematic viscosity (per phase).
       if (params.laplacianViscosity) {
         const Real nu = pairViscosity(nuOf[i], materials[mat[i]].isSand, nuOf[j], materials[mat[j]].isSand);
