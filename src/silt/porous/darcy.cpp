@@ -112,12 +112,12 @@ double diffuseStoredWater(ParticleStore& particles, const NeighbourLists& neighb
   // Pass 1: every pair flux of i's list, kept for pass 2, and the
   // positivity limiter of each donor from its total outflow.
   scratch.pairFlux.resize(neighbours.index.size());
-  // Dynamic: only sand (or the interface) works here, and the Morton order groups it,
-  // so equal index ranges would be unequal work. Each iteration writes only its own particle.
   // Whether any donor is limited (alpha_i < 1). Where none is, every pair's
   // limited flux is its flux, and pass 2 reduces to the net that pass 1
-  // summed in the same order (the same bits), so it is skipped.
+  // summed in the same order (the same bits), so its pair loop is skipped.
   int anyLimited = 0;
+  // Dynamic: only sand (or the interface) works here, and the Morton order groups it,
+  // so equal index ranges would be unequal work. Each iteration writes only its own particle.
 #pragma omp parallel for schedule(dynamic, 256) reduction(| : anyLimited)
   for (std::size_t i = 0; i < n; ++i) {
     Real out = 0;
