@@ -64,15 +64,10 @@ def main(argv=None):
 
     import silt  # after the arguments, so that --help works without the module
 
-    overrides = {}
-    for item in args.set:
-        path, sep, value = item.partition("=")
-        if not sep:
-            parser.error(f"--set {item}: expected PATH=VALUE")
-        try:
-            overrides[path] = json.loads(value)
-        except json.JSONDecodeError:
-            parser.error(f"--set {item}: the value is not JSON (a string needs quotes: '\"dfsph\"')")
+    try:
+        overrides = silt.parse_overrides(args.set)
+    except ValueError as error:
+        parser.error(str(error))
     try:
         loaded = silt.load_scene(SCENE, overrides=overrides)
     except silt.SceneError as error:  # the file, the JSON path, what was found and what is allowed

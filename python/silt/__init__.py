@@ -11,6 +11,7 @@
 A bad scene raises silt.SceneError with the command line's message (file, JSON
 path, what was found, what is allowed). docs/tutorial.md has a walk-through.
 """
+import json
 import os
 
 # OpenMP's idle threads poll for 300,000 rounds before they sleep, which makes
@@ -26,4 +27,23 @@ from ._silt import (CheckpointError, FrameReadError, Scene, SceneError, Simulati
 
 __version__ = _silt.__version__
 __all__ = ["load_scene", "Simulation", "read_frame", "Scene", "SceneError", "CheckpointError",
-           "SimulationError", "FrameReadError"]
+           "SimulationError", "FrameReadError", "parse_overrides"]
+
+
+def parse_overrides(assignments):
+    """The overrides dict of load_scene from `silt run --set` assignments, "dotted.path=JSON value".
+
+    parse_overrides(["simulation.endTime=0.5", 'simulation.pressureSolver="dfsph"'])
+    == {"simulation.endTime": 0.5, "simulation.pressureSolver": "dfsph"}. Raises ValueError, naming the
+    assignment, for one without "=" or whose value is not JSON.
+    """
+    overrides = {}
+    for item in assignments:
+        path, sep, value = item.partition("=")
+        if not sep:
+            raise ValueError(f"--set {item}: expected PATH=VALUE")
+        try:
+            overrides[path] = json.loads(value)
+        except json.JSONDecodeError:
+            raise ValueError(f"--set {item}: the value is not JSON (a string needs quotes: '\"dfsph\"')") from None
+    return overrides

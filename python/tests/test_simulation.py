@@ -189,3 +189,13 @@ def test_bed_shear_from_a_script_carries_the_bed():
         entrained = sim.stats["bedShear"]["entrained"]
         assert (entrained > 0) == (law == "bedShear"), (law, entrained)
     assert moved["bedShear"] > 10 * abs(moved["none"]), moved
+
+
+def test_parse_overrides_reads_set_assignments_and_names_a_bad_one():
+    assert silt.parse_overrides(["simulation.endTime=0.5", 'simulation.pressureSolver="dfsph"',
+                                 "bodies.0.box.max=[0.05,0.2,0.03]"]) == {
+        "simulation.endTime": 0.5, "simulation.pressureSolver": "dfsph", "bodies.0.box.max": [0.05, 0.2, 0.03]}
+    with pytest.raises(ValueError, match="expected PATH=VALUE"):
+        silt.parse_overrides(["simulation.endTime"])
+    with pytest.raises(ValueError, match="simulation.pressureSolver=dfsph: the value is not JSON"):
+        silt.parse_overrides(["simulation.pressureSolver=dfsph"])
