@@ -84,16 +84,21 @@ TEST(Checkpoint, InterruptedAndResumedRunMatchesUninterrupted) {
                              "absorbedParticles"},
                         Case{"tests/data/oversaturated.json", "0.004", "0.5",
                              " --set bodies.0.saturation=1.3 --set output.fps=50", "emittedParticles"},
-                        Case{"scenes/dam_break.json", "0.003", "0.4", "", ""}}) {
+                        Case{"scenes/dam_break.json", "0.005", "0.4", "", ""}}) {
     SCOPED_TRACE(c.scene);
     const std::string scene = test::sourcePath(c.scene);
     const std::string args = " --threads 2 -q --set simulation.particleSpacing=" + c.spacing +
                              " --set output.checkpointEvery=3 --set 'output.formats=[\"ply\"]' --end " + c.end + c.extra;
     const fs::path whole = freshDir("whole"), parts = freshDir("parts");
     ASSERT_EQ(runCommand(silt + " run " + scene + " -o " + whole.string() + args), 0);
-    const int stopped = runCommand("timeout -s INT --preserve-status 3 " + silt + " run " + scene + " -o " +
-                                   parts.string() + args);
-    ASSERT_EQ(stopped, 130) << "the run must be interrupted (make it longer if this machine is fast)";
+    // SIGINT once frame 4 is written, one frame after the first checkpoint
+    // (frame 3): the resume goes back over a frame already on disk, on any
+    // machine, however fast.
+    const fs::path frame4 = parts / "particles_000004.ply";
+    const int stopped = runCommand("{ " + silt + " run " + scene + " -o " + parts.string() + args +
+                                   " & pid=$!; while kill -0 $pid && [ ! -e " + frame4.string() +
+                                   " ]; do sleep 0.01; done; kill -INT $pid; wait $pid; }");
+    ASSERT_EQ(stopped, 130) << "the run must be interrupted";
     ASSERT_TRUE(fs::exists(parts / "checkpoint.silt"));
     ASSERT_EQ(runCommand(silt + " run --resume " + parts.string() + " --threads 2 -q"), 0);
     int frames = 0;

@@ -2,6 +2,8 @@
 #include <omp.h>
 
 #include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
 
 #include "silt/io/checkpoint.h"
 #include "silt/io/frame.h"
@@ -84,9 +86,15 @@ TEST(Determinism, EveryShippedSceneIsIdenticalWithOneAndTwoThreads) {
     if (entry.path().extension() != ".json") continue;
     const std::string scene = "scenes/" + entry.path().filename().string();
     SCOPED_TRACE(scene);
+    std::vector<std::string> overrides = {"simulation.particleSpacing=0.008", "simulation.reorderEvery=3"};
+    // A settling phase (tank_at_rest.json: 1.5 s, nearly half of this test's
+    // time) steps the same stages as the run: its first 0.05 s check them.
+    std::ifstream file(entry.path());
+    if (nlohmann::json::parse(file)["simulation"].contains("settleTime"))
+      overrides.push_back("simulation.settleTime=0.05");
     auto run = [&](int threads) {
       omp_set_num_threads(threads);
-      World w = test::loadWorld(scene, {"simulation.particleSpacing=0.008", "simulation.reorderEvery=3"});
+      World w = test::loadWorld(scene, overrides);
       advanceTo(w, 0.1);
       omp_set_num_threads(omp_get_num_procs());
       return std::make_pair(encodeCheckpoint(w, 1), w.steps);

@@ -181,6 +181,23 @@ double totalMass(const World& w) {
   for (std::size_t i = 0; i < w.particles.size(); ++i) mass += w.particles.mass[i];
   return mass;
 }
+
+// A collapse is over when its grains are at rest: advance in 0.05 s chunks
+// until the kinetic energy has stayed under restKinetic at two checks in a row
+// (one check could catch the pile between two slides), or to endTime. The
+// deposit front is then final to a bin: the a = 2 pile reaches this rest at
+// 0.45 s, its fastest grain moves 3.3 mm (under a 5 mm bin) in the second
+// after, and the runouts read at rest (a = 2, 4 and 3) are those read at 1.5
+// and 2 s.
+void advanceUntilAtRest(World& w, double endTime, double restKinetic) {
+  int quietChecks = 0;
+  for (int k = 1; quietChecks < 2; ++k) {
+    const double t = std::min(endTime, 0.05 * k);
+    advanceTo(w, t);
+    if (t >= endTime) break;
+    quietChecks = kineticEnergy(w) < restKinetic ? quietChecks + 1 : 0;
+  }
+}
 }  // namespace
 
 // Dry granular column collapse, planar (scenes/sand_column.json: L0 = 5 cm,
@@ -195,15 +212,16 @@ TEST(Validation, DrySandColumnRunoutFollowsLube2005) {
     double runout, kinetic;
     std::uint64_t removed;
   };
-  auto runColumn = [&](double height, const std::string& material, double endTime) {
+  // Run until at rest (a tenth of the kinetic-energy gate below), at most endTime.
+  auto runColumn = [&](double height, const std::string& material, double endTime, double restKinetic) {
     World w = test::loadWorld("scenes/sand_column.json",
                               {"materials.sand=" + material, "bodies.0.box.max=[0.05," + std::to_string(height) + ",0.03]",
                                "boundaries.0.box.max=[0.4,0.26,0.03]", "domain.max=[0.42,0.28,0.05]"});
-    advanceTo(w, endTime);
+    advanceUntilAtRest(w, endTime, restKinetic);
     return Result{(planarDepositFront(w, width) - L0) / L0, kineticEnergy(w), w.ledger.removedCount[0]};
   };
   const std::string sand = R"({"type":"sand","density":1600,"frictionAngle":33})";
-  const Result low = runColumn(0.1, sand, 1.5), high = runColumn(0.2, sand, 2.0);
+  const Result low = runColumn(0.1, sand, 1.5, 3e-6), high = runColumn(0.2, sand, 2.0, 6e-6);
   RecordProperty("runoutA2", test::figure(low.runout));
   RecordProperty("runoutA4", test::figure(high.runout));
   EXPECT_NEAR(low.runout, 1.2 * 2, 0.15 * 1.2 * 2) << "a = 2";
@@ -215,11 +233,14 @@ TEST(Validation, DrySandColumnRunoutFollowsLube2005) {
   EXPECT_EQ(low.removed, 0u);
   EXPECT_EQ(high.removed, 0u);
   // Water spreads to the far wall (0.4 m); what splashes over it is booked, not lost.
+  // (Checked every 0.05 s, to 1.5 s at most: it gets there in about 0.3 s.)
   World water = test::loadWorld("scenes/sand_column.json", {R"(materials.sand={"type":"fluid","density":1000})"});
-  advanceTo(water, 1.5);
   double waterFront = 0;
-  for (std::size_t i = 0; i < water.particles.size(); ++i)
-    waterFront = std::max(waterFront, double(water.particles.position[i][0]));
+  for (int k = 1; k <= 30 && waterFront <= 0.35; ++k) {
+    advanceTo(water, 0.05 * k);
+    for (std::size_t i = 0; i < water.particles.size(); ++i)
+      waterFront = std::max(waterFront, double(water.particles.position[i][0]));
+  }
   EXPECT_GT(waterFront, 0.35) << "water must spread to the far wall (0.4 m)";
 }
 
@@ -235,7 +256,9 @@ TEST(Validation, TallAxisymmetricColumnRunoutFollowsLube2004) {
   const double r0 = 0.06, a = 3;
   World w = test::loadWorld("scenes/axisymmetric_column.json",
                             {"bodies.0.scale=[0.06," + std::to_string(a * r0) + ",0.06]", "simulation.endTime=2"});
-  advanceTo(w, 2.0);
+  // At rest: 1e-4 of the potential energy released, ~ m g H0 / 4, as in the planar test.
+  const double restGate = 1e-4 * totalMass(w) * 9.81 * a * r0 / 4;
+  advanceUntilAtRest(w, 2.0, 0.1 * restGate);
   // A quarter annulus k dx from the axis holds pi (k + 1/2) / 2 grains per monolayer.
   const double front = depositFront(
       w, [](const Vec3& x) { return std::hypot(double(x[0]), double(x[2])); },
@@ -245,8 +268,7 @@ TEST(Validation, TallAxisymmetricColumnRunoutFollowsLube2004) {
   RecordProperty("runoutA3", test::figure(runout));
   RecordProperty("kinetic", test::figure(kinetic));
   EXPECT_NEAR(runout, lube, 0.15 * lube);
-  // At rest: 1e-4 of the potential energy released, ~ m g H0 / 4, as in the planar test.
-  EXPECT_LT(kinetic, 1e-4 * totalMass(w) * 9.81 * a * r0 / 4);
+  EXPECT_LT(kinetic, restGate);
   EXPECT_EQ(w.ledger.removedCount[0], 0u);
 }
 
@@ -276,12 +298,16 @@ TEST(Validation, MoistColumnStandsDryCollapsesSaturatedSlumps) {
   struct Shape {
     double front = 0, top = 0, maxDisplacement = 0;
   };
-  auto runColumn = [](double saturation, double endTime) {
+  // restKinetic > 0: stop once at rest (advanceUntilAtRest), at most endTime.
+  auto runColumn = [](double saturation, double endTime, double restKinetic) {
     World w = test::loadWorld("scenes/sand_column.json",
                               {"materials.sand.cohesionWet=500", "bodies.0.saturation=" + std::to_string(saturation)});
     std::vector<Vec3> start(w.particles.size());
     for (std::size_t i = 0; i < w.particles.size(); ++i) start[w.particles.id[i]] = w.particles.position[i];
-    advanceTo(w, endTime);
+    if (restKinetic > 0)
+      advanceUntilAtRest(w, endTime, restKinetic);
+    else
+      advanceTo(w, endTime);
     Shape shape;
     for (std::size_t i = 0; i < w.particles.size(); ++i) {
       const Vec3& x = w.particles.position[i];
@@ -293,13 +319,14 @@ TEST(Validation, MoistColumnStandsDryCollapsesSaturatedSlumps) {
     return shape;
   };
   const double dx = 0.005, L0 = 0.05, H0 = 0.1;
-  const Shape moist = runColumn(0.4, 1.0);
+  const Shape moist = runColumn(0.4, 1.0, 0);  // the whole second: a standing column is at rest from the start
   RecordProperty("moistMaxDisplacement", test::figure(moist.maxDisplacement));
   EXPECT_LT(moist.maxDisplacement, 0.5 * dx) << "the moist column must stand";
-  const Shape dry = runColumn(0.0, 2.0);
+  // At rest: a tenth of the planar test's gate for the same column.
+  const Shape dry = runColumn(0.0, 2.0, 3e-6);
   EXPECT_GT(dry.front, 2 * L0);
   EXPECT_LT(dry.top, 0.8 * H0);
-  const Shape saturated = runColumn(1.0, 2.0);
+  const Shape saturated = runColumn(1.0, 2.0, 3e-6);
   RecordProperty("dryTop", test::figure(dry.top));
   RecordProperty("saturatedTop", test::figure(saturated.top));
   EXPECT_LT(saturated.top, dry.top - 2 * dx) << "saturated sand must slump lower than dry";

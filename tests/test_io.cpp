@@ -335,10 +335,12 @@ TEST(Bench, DefaultShotWritesWhatARunWrites) {
   EXPECT_GE(dfsph["densityIterations"].get<int>(), 2 * dfsph["steps"].get<int>());
 
   // A saturated bed: the Drucker-Prager stress solve iterates at least once per step; the pore-pressure solve,
-  // warm-started, may converge in none at rest, but not in every step of the bed's first 0.05 s.
+  // warm-started, may converge in none at rest, but not in every step of the bed's first 0.05 s. (At 1 cm, 180
+  // grains: a tenth of the scene's cost, which matters under the sanitizers.)
   const std::filesystem::path bedJson = test::freshDir("bench_shot_bed_json");
   const test::CommandResult b = test::runSilt("bench --scene " + test::sourcePath("tests/data/saturated_bed.json") +
-                                              " --set materials.sand.granularModel='\"druckerPrager\"' --threads 1"
+                                              " --set materials.sand.granularModel='\"druckerPrager\"'"
+                                              " --set simulation.particleSpacing=0.01 --threads 1"
                                               " --segment 0.05 --json " + bedJson.string());
   ASSERT_EQ(b.exitCode, 0) << b.output;
   const OrderedJson bed = OrderedJson::parse(test::readBytes(bedJson))[0];

@@ -299,7 +299,10 @@ TEST(Emission, NeverTopsUpAParticleAbsorbedInTheSameStep) {
 // sqrt(K), c_F = 1.75 / sqrt(150 phi^3) (Ergun); the sand gains what the
 // water loses.
 TEST(Drag, APairExchangesMomentumAtTheDarcyForchheimerRate) {
-  World w = test::loadWorld("scenes/first_run.json", {"simulation.interphaseDrag=\"darcyForchheimer\""});
+  // Coarsened (8 mm): the drag laws act pair by pair, so the test needs the wave
+  // on the bed, not the scene's resolution.
+  World w = test::loadWorld("scenes/first_run.json",
+                            {"simulation.interphaseDrag=\"darcyForchheimer\"", "simulation.particleSpacing=0.008"});
   const std::size_t water = 0, sand = 1;
   MaterialIndex waterMaterial = 0, sandMaterialIndex = 0;
   for (std::size_t k = 0; k < w.materials.size(); ++k)
@@ -474,7 +477,10 @@ TEST(Drag, BedShearEntrainsTheTopGrainsAboveShieldsThreshold) {
 // on), the exchange conserves the momentum of water and sand to rounding, and
 // is the same with one and two threads.
 TEST(Drag, ConservesMomentumAndIsTheSameWithOneAndTwoThreads) {
-  World w = test::loadWorld("scenes/first_run.json", {"simulation.interphaseDrag=\"darcyForchheimer\""});
+  // Coarsened (8 mm): the drag laws act pair by pair, so the test needs the wave
+  // on the bed, not the scene's resolution.
+  World w = test::loadWorld("scenes/first_run.json",
+                            {"simulation.interphaseDrag=\"darcyForchheimer\"", "simulation.particleSpacing=0.008"});
   advanceTo(w, 0.15);  // the wave is on the bed
   auto momentum = [&](const ParticleStore& s) {
     Vec3d sum = Vec3d::Zero();

@@ -13,9 +13,10 @@ spec.loader.exec_module(collapse)
 DX = 0.005
 
 
-def layer(x_end, rows=6, x_start=0.0):
-    """One monolayer of grains on the lattice, from x_start to x_end (grain centres dx/2 inside), six rows across."""
-    xs = np.arange(x_start + DX / 2, x_end, DX)
+def layer(x_end, rows=6):
+    """One monolayer of grains on the lattice, from the back wall to x_end (grain centres dx/2 inside), six rows
+    across."""
+    xs = np.arange(DX / 2, x_end, DX)
     zs = (np.arange(rows) + 0.5) * DX
     x, z = np.meshgrid(xs, zs, indexing="ij")
     return np.stack([x.ravel(), np.full(x.size, DX / 2), z.ravel()], axis=1)
