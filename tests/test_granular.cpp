@@ -209,7 +209,7 @@ void advanceUntilAtRest(World& w, double endTime, double restKinetic) {
 TEST(Validation, DrySandColumnRunoutFollowsLube2005) {
   const double L0 = 0.05, width = 0.03;
   struct Result {
-    double runout, kinetic;
+    double runout, kinetic, time;
     std::uint64_t removed;
   };
   // Run until at rest (a tenth of the kinetic-energy gate below), at most endTime.
@@ -218,12 +218,14 @@ TEST(Validation, DrySandColumnRunoutFollowsLube2005) {
                               {"materials.sand=" + material, "bodies.0.box.max=[0.05," + std::to_string(height) + ",0.03]",
                                "boundaries.0.box.max=[0.4,0.26,0.03]", "domain.max=[0.42,0.28,0.05]"});
     advanceUntilAtRest(w, endTime, restKinetic);
-    return Result{(planarDepositFront(w, width) - L0) / L0, kineticEnergy(w), w.ledger.removedCount[0]};
+    return Result{(planarDepositFront(w, width) - L0) / L0, kineticEnergy(w), w.time, w.ledger.removedCount[0]};
   };
   const std::string sand = R"({"type":"sand","density":1600,"frictionAngle":33})";
   const Result low = runColumn(0.1, sand, 1.5, 3e-6), high = runColumn(0.2, sand, 2.0, 6e-6);
   RecordProperty("runoutA2", test::figure(low.runout));
   RecordProperty("runoutA4", test::figure(high.runout));
+  RecordProperty("atRestA2", test::figure(low.time));
+  RecordProperty("atRestA4", test::figure(high.time));
   EXPECT_NEAR(low.runout, 1.2 * 2, 0.15 * 1.2 * 2) << "a = 2";
   const double lubeA4 = 1.9 * std::pow(4.0, 2.0 / 3.0);
   EXPECT_NEAR(high.runout, lubeA4, 0.15 * lubeA4) << "a = 4";
@@ -267,6 +269,7 @@ TEST(Validation, TallAxisymmetricColumnRunoutFollowsLube2004) {
   const double kinetic = kineticEnergy(w);
   RecordProperty("runoutA3", test::figure(runout));
   RecordProperty("kinetic", test::figure(kinetic));
+  RecordProperty("atRest", test::figure(w.time));
   EXPECT_NEAR(runout, lube, 0.15 * lube);
   EXPECT_LT(kinetic, restGate);
   EXPECT_EQ(w.ledger.removedCount[0], 0u);
@@ -296,7 +299,7 @@ TEST(Validation, SettledPileDoesNotCreep) {
 // slumps lower than the dry pile, which keeps a slope of repose.
 TEST(Validation, MoistColumnStandsDryCollapsesSaturatedSlumps) {
   struct Shape {
-    double front = 0, top = 0, maxDisplacement = 0;
+    double front = 0, top = 0, maxDisplacement = 0, time = 0;
   };
   // restKinetic > 0: stop once at rest (advanceUntilAtRest), at most endTime.
   auto runColumn = [](double saturation, double endTime, double restKinetic) {
@@ -316,6 +319,7 @@ TEST(Validation, MoistColumnStandsDryCollapsesSaturatedSlumps) {
       shape.maxDisplacement = std::max(shape.maxDisplacement, double((x - start[w.particles.id[i]]).norm()));
     }
     EXPECT_EQ(w.ledger.removedCount[0], 0u);
+    shape.time = w.time;
     return shape;
   };
   const double dx = 0.005, L0 = 0.05, H0 = 0.1;
@@ -329,6 +333,8 @@ TEST(Validation, MoistColumnStandsDryCollapsesSaturatedSlumps) {
   const Shape saturated = runColumn(1.0, 2.0, 3e-6);
   RecordProperty("dryTop", test::figure(dry.top));
   RecordProperty("saturatedTop", test::figure(saturated.top));
+  RecordProperty("dryAtRest", test::figure(dry.time));
+  RecordProperty("saturatedAtRest", test::figure(saturated.time));
   EXPECT_LT(saturated.top, dry.top - 2 * dx) << "saturated sand must slump lower than dry";
   EXPECT_GT(saturated.front, dry.front) << "and spread further";
 }
