@@ -299,10 +299,7 @@ TEST(Emission, NeverTopsUpAParticleAbsorbedInTheSameStep) {
 // sqrt(K), c_F = 1.75 / sqrt(150 phi^3) (Ergun); the sand gains what the
 // water loses.
 TEST(Drag, APairExchangesMomentumAtTheDarcyForchheimerRate) {
-  // Coarsened (8 mm): the drag laws act pair by pair, so the test needs the wave
-  // on the bed, not the scene's resolution.
-  World w = test::loadWorld("scenes/first_run.json",
-                            {"simulation.interphaseDrag=\"darcyForchheimer\"", "simulation.particleSpacing=0.008"});
+  World w = test::loadWorld("scenes/first_run.json", {"simulation.interphaseDrag=\"darcyForchheimer\""});
   const std::size_t water = 0, sand = 1;
   MaterialIndex waterMaterial = 0, sandMaterialIndex = 0;
   for (std::size_t k = 0; k < w.materials.size(); ++k)
