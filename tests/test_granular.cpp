@@ -189,10 +189,10 @@ double totalMass(const World& w) {
 // 0.45 s, its fastest grain moves 3.3 mm (under a 5 mm bin) in the second
 // after, and the runouts read at rest (a = 2, 4 and 3) are those read at 1.5
 // and 2 s.
-void advanceUntilAtRest(World& w, double endTime, double restKinetic) {
+void advanceUntilAtRest(World& w, double endTime, double restKinetic, double chunk = 0.05) {
   int quietChecks = 0;
   for (int k = 1; quietChecks < 2; ++k) {
-    const double t = std::min(endTime, 0.05 * k);
+    const double t = std::min(endTime, chunk * k);
     advanceTo(w, t);
     if (t >= endTime) break;
     quietChecks = kineticEnergy(w) < restKinetic ? quietChecks + 1 : 0;
@@ -202,10 +202,11 @@ void advanceUntilAtRest(World& w, double endTime, double restKinetic) {
 
 // Dry granular column collapse, planar (scenes/sand_column.json: L0 = 5 cm,
 // a 3 cm slice of a wide channel, its side walls slip): runout (L - L0)/L0
-// against Lube et al. 2005, 1.2 a below the regime change at a = 2.3 (a = 2)
-// and 1.9 a^(2/3) above it (a = 4), within 15 % (the spread of the
-// experiments over materials and of continuum models, validation.md sec. 2).
-// The piles come to rest; the same column of water does not.
+// against Lube et al. 2005, 1.9 a^(2/3) above the regime change at a = 2.3
+// (a = 4), within 15 % (the spread of the experiments over materials and of
+// continuum models, validation.md sec. 2). The law's other branch, 1.2 a
+// below it, is gated at a = 2 by PlanarCollapseIsIndependentOfTheStep, in a
+// wider slice. The pile comes to rest; the same column of water does not.
 TEST(Validation, DrySandColumnRunoutFollowsLube2005) {
   const double L0 = 0.05, width = 0.03;
   struct Result {
@@ -221,18 +222,13 @@ TEST(Validation, DrySandColumnRunoutFollowsLube2005) {
     return Result{(planarDepositFront(w, width) - L0) / L0, kineticEnergy(w), w.time, w.ledger.removedCount[0]};
   };
   const std::string sand = R"({"type":"sand","density":1600,"frictionAngle":33})";
-  const Result low = runColumn(0.1, sand, 1.5, 3e-6), high = runColumn(0.2, sand, 2.0, 6e-6);
-  RecordProperty("runoutA2", test::figure(low.runout));
+  const Result high = runColumn(0.2, sand, 2.0, 6e-6);
   RecordProperty("runoutA4", test::figure(high.runout));
-  RecordProperty("atRestA2", test::figure(low.time));
   RecordProperty("atRestA4", test::figure(high.time));
-  EXPECT_NEAR(low.runout, 1.2 * 2, 0.15 * 1.2 * 2) << "a = 2";
   const double lubeA4 = 1.9 * std::pow(4.0, 2.0 / 3.0);
   EXPECT_NEAR(high.runout, lubeA4, 0.15 * lubeA4) << "a = 4";
-  // Potential energy released is ~ m g H0 / 4 = 1.2 kg * 9.81 * 0.025 = 0.3 J (a = 2); at rest 1e-4 of it.
-  EXPECT_LT(low.kinetic, 3e-5);
+  // Potential energy released is ~ m g H0 / 4 = 0.48 kg * 9.81 * 0.05 = 0.24 J; at rest 2.5e-4 of it.
   EXPECT_LT(high.kinetic, 6e-5);
-  EXPECT_EQ(low.removed, 0u);
   EXPECT_EQ(high.removed, 0u);
   // Water spreads to the far wall (0.4 m); what splashes over it is booked, not lost.
   // (Checked every 0.05 s, to 1.5 s at most: it gets there in about 0.3 s.)
@@ -244,6 +240,85 @@ TEST(Validation, DrySandColumnRunoutFollowsLube2005) {
       waterFront = std::max(waterFront, double(water.particles.position[i][0]));
   }
   EXPECT_GT(waterFront, 0.35) << "water must spread to the far wall (0.4 m)";
+}
+
+namespace {
+// The planar deposit's mean edge, m from the back wall: the furthest grain of
+// the continuous deposit (the bins before the first under half a monolayer,
+// planarDepositFront's) in each row of grains across the slice, averaged over
+// the rows, plus half a spacing (tools/column_collapse.py's "mean edge"). The
+// binned front moves a whole bin, Δx/L0 = 10 %, where the deposit's edge moves
+// a grain; averaging over the rows evens out the front's last, chaotic grains.
+double planarMeanEdge(const World& w, double channelWidth) {
+  const double dx = w.params.spacing, front = planarDepositFront(w, channelWidth);
+  std::vector<double> furthest(std::size_t(std::lround(channelWidth / dx)) + 1, -1.0);
+  for (std::size_t i = 0; i < w.particles.size(); ++i) {
+    const Vec3 x = w.particles.position[i];
+    if (x[0] < 0 || x[0] >= front) continue;
+    const std::size_t row = std::min(furthest.size() - 1, std::size_t(std::max(0.0, double(x[2]) / dx)));
+    furthest[row] = std::max(furthest[row], double(x[0]));
+  }
+  double sum = 0;
+  int rows = 0;
+  for (double f : furthest)
+    if (f >= 0) sum += f, ++rows;
+  return rows > 0 ? sum / rows + 0.5 * dx : 0.0;
+}
+}  // namespace
+
+// Issue gate (step independence): halving the step, or cutting the steps at
+// other frame times, moves the runout and the final height by less than 3 %.
+// The a = 2 column of the planar test in a slice 12 cm across (24 rows of
+// grains: in the test's 3 cm slice, six rows, the front's last grains are
+// chaotic, and another frame rate moved its edge by up to 10 %,
+// docs/model.md), WCSPH at its acoustic CFL, read once the pile is at rest:
+//   - as the scene runs it, advanced in 0.05 s chunks (frames at 20 fps);
+//   - with maxTimeStep half of that run's mean step;
+//   - advanced in 1/24 s chunks.
+// The runout is the deposit's mean edge and the height the top over the back
+// half. The first run also meets Lube et al. 2005 at a = 2 within 15 %, with
+// the planar test's binned front.
+TEST(Validation, PlanarCollapseIsIndependentOfTheStep) {
+  const double L0 = 0.05, width = 0.12;
+  const std::vector<std::string> wide = {"bodies.0.box.max=[0.05,0.1,0.12]", "boundaries.0.box.max=[0.4,0.18,0.12]",
+                                         "domain.max=[0.42,0.2,0.14]"};
+  struct Result {
+    double meanEdge, top, binned, kinetic, time, stepsPerSecond;
+    std::uint64_t removed;
+  };
+  // At rest: the kinetic energy under 1.2e-4 J, 5e-4 of the potential energy
+  // released, ~ m g H0 / 4 = 0.96 kg * 9.81 * 0.025 = 0.24 J; the runs stop at a
+  // tenth of that (advanceUntilAtRest).
+  const double restKinetic = 1.2e-5;
+  auto run = [&](const std::vector<std::string>& extra, double chunk) {
+    std::vector<std::string> overrides = wide;
+    overrides.insert(overrides.end(), extra.begin(), extra.end());
+    World w = test::loadWorld("scenes/sand_column.json", overrides);
+    const double first = test::columnTop(w);
+    advanceUntilAtRest(w, 1.5, restKinetic, chunk);
+    return Result{(planarMeanEdge(w, width) - L0) / L0,      test::columnTop(w) / first,
+                  (planarDepositFront(w, width) - L0) / L0, kineticEnergy(w),
+                  w.time,                                   double(w.steps) / w.time,
+                  w.ledger.removedCount[0]};
+  };
+  const Result scene = run({}, 0.05);
+  const Result halfStep = run({"simulation.maxTimeStep=" + std::to_string(0.5 / scene.stepsPerSecond)}, 0.05);
+  const Result frames = run({}, 1.0 / 24);
+  const std::pair<const char*, const Result*> results[] = {{"scene", &scene}, {"halfStep", &halfStep}, {"frames24", &frames}};
+  for (const auto& [name, r] : results) {
+    RecordProperty(std::string("meanEdge_") + name, test::figure(r->meanEdge));
+    RecordProperty(std::string("top_") + name, test::figure(r->top));
+    RecordProperty(std::string("atRest_") + name, test::figure(r->time));
+    EXPECT_LT(r->kinetic, 10 * restKinetic) << name;
+    EXPECT_EQ(r->removed, 0u) << name;
+  }
+  RecordProperty("binned_scene", test::figure(scene.binned));
+  EXPECT_GT(halfStep.stepsPerSecond, 1.9 * scene.stepsPerSecond);
+  EXPECT_NEAR(scene.binned, 1.2 * 2, 0.15 * 1.2 * 2) << "Lube 2005, a = 2";
+  for (const Result* r : {&halfStep, &frames}) {
+    EXPECT_NEAR(r->meanEdge / scene.meanEdge, 1, 0.03) << "runout " << r->meanEdge << " against " << scene.meanEdge;
+    EXPECT_NEAR(r->top / scene.top, 1, 0.03) << "top " << r->top << " against " << scene.top;
+  }
 }
 
 // Axisymmetric collapse (Lube et al. 2004), scenes/axisymmetric_column.json: a

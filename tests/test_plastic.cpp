@@ -158,17 +158,18 @@ namespace {
 // S' = 0.4, LD09 eq. 6 gives it c = c_wet / 2. Returns the top of its back
 // half over its first height, at endTime or as soon as it is under stopBelow.
 double columnTop(double frictionAngle, double cohesion, double height, double dx, double endTime,
-                 double stopBelow) {
+                 double stopBelow, const std::vector<std::string>& extra = {}, double* stepsPerSecond = nullptr) {
   const std::string sand = R"({"type":"sand","density":1600,"frictionAngle":)" + std::to_string(frictionAngle) +
                            R"(,"cohesionWet":)" + std::to_string(2 * cohesion) +
                            R"(,"granularModel":"druckerPrager"})";
   const std::string slice = std::to_string(4 * dx);
-  World w = test::loadWorld(
-      "scenes/sand_column.json",
-      {"simulation.particleSpacing=" + std::to_string(dx), "materials.sand=" + sand,
-       "bodies.0.box.max=[0.05," + std::to_string(height) + "," + slice + "]", "bodies.0.saturation=0.2",
-       "boundaries.0.box.max=[0.4," + std::to_string(height + 0.02) + "," + slice + "]",
-       "domain.max=[0.42," + std::to_string(height + 0.04) + ",0.04]"});
+  std::vector<std::string> overrides = {
+      "simulation.particleSpacing=" + std::to_string(dx), "materials.sand=" + sand,
+      "bodies.0.box.max=[0.05," + std::to_string(height) + "," + slice + "]", "bodies.0.saturation=0.2",
+      "boundaries.0.box.max=[0.4," + std::to_string(height + 0.02) + "," + slice + "]",
+      "domain.max=[0.42," + std::to_string(height + 0.04) + ",0.04]"};
+  overrides.insert(overrides.end(), extra.begin(), extra.end());
+  World w = test::loadWorld("scenes/sand_column.json", overrides);
   auto top = [&] { return test::columnTop(w); };
   const double first = top();
   double t = 0;
@@ -178,6 +179,7 @@ double columnTop(double frictionAngle, double cohesion, double height, double dx
     if (top() < stopBelow * first) break;
   }
   EXPECT_EQ(w.ledger.removedCount[0], 0u);
+  if (stepsPerSecond) *stepsPerSecond = double(w.steps) / w.time;
   return top() / first;
 }
 
@@ -217,6 +219,26 @@ TEST(Validation, CriticalHeightHoldsAtHalfTheSpacing) {
   const double phi = 25, Hc = 0.08, c = cohesionFor(phi, Hc);
   EXPECT_GT(columnTop(phi, c, 0.5 * Hc, 0.0025, 1.0, 0.0), 0.98);
   EXPECT_LT(columnTop(phi, c, 2 * Hc, 0.0025, 1.0, 0.8), 0.8);
+}
+
+// Issue gate (step independence): halving the step moves the height of the
+// column at 2 H_c, once it has failed, by less than 3 % (phi = 25 degrees,
+// H_c = 8 cm, read at 0.5 s, not stopped once it has lost 20 %: its top is then
+// at rest, 0.467 H0 at 0.5 s and 0.466 at 1 s). The column at 0.5 H_c, which
+// stands, keeps its top to 1e-4 with either step (0.99843 and 0.99841 after 1 s),
+// so it is left to the gate above.
+TEST(Validation, CriticalHeightIsIndependentOfTheStep) {
+  const double phi = 25, Hc = 0.08, c = cohesionFor(phi, Hc), dx = 0.005;
+  double stepsPerSecond = 0, halfStepsPerSecond = 0;
+  const double top = columnTop(phi, c, 2 * Hc, dx, 0.5, 0.0, {}, &stepsPerSecond);
+  const double halfStep = columnTop(phi, c, 2 * Hc, dx, 0.5, 0.0,
+                                    {"simulation.maxTimeStep=" + std::to_string(0.5 / stepsPerSecond)},
+                                    &halfStepsPerSecond);
+  RecordProperty("top", test::figure(top));
+  RecordProperty("topHalfStep", test::figure(halfStep));
+  EXPECT_GT(halfStepsPerSecond, 1.9 * stepsPerSecond);
+  EXPECT_LT(top, 0.8);  // it failed
+  EXPECT_NEAR(halfStep / top, 1, 0.03) << halfStep << " against " << top;
 }
 
 // Where a water column soaks a dry bed (the first run: 12 cm of water on a
