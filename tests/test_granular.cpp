@@ -302,7 +302,7 @@ TEST(Validation, PlanarCollapseIsIndependentOfTheStep) {
                   w.ledger.removedCount[0]};
   };
   const Result scene = run({}, 0.05);
-  const Result halfStep = run({"simulation.maxTimeStep=" + std::to_string(0.5 / scene.stepsPerSecond)}, 0.05);
+  const Result halfStep = run({"simulation.maxTimeStep=" + test::figure(0.5 / scene.stepsPerSecond)}, 0.05);
   const Result frames = run({}, 1.0 / 24);
   const std::pair<const char*, const Result*> results[] = {{"scene", &scene}, {"halfStep", &halfStep}, {"frames24", &frames}};
   for (const auto& [name, r] : results) {

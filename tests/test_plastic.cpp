@@ -158,7 +158,8 @@ namespace {
 // S' = 0.4, LD09 eq. 6 gives it c = c_wet / 2. Returns the top of its back
 // half over its first height, at endTime or as soon as it is under stopBelow.
 double columnTop(double frictionAngle, double cohesion, double height, double dx, double endTime,
-                 double stopBelow, const std::vector<std::string>& extra = {}, double* stepsPerSecond = nullptr) {
+                 double stopBelow, const std::vector<std::string>& extra = {}, double* stepsPerSecond = nullptr,
+                 double chunk = 0.05) {
   const std::string sand = R"({"type":"sand","density":1600,"frictionAngle":)" + std::to_string(frictionAngle) +
                            R"(,"cohesionWet":)" + std::to_string(2 * cohesion) +
                            R"(,"granularModel":"druckerPrager"})";
@@ -174,7 +175,7 @@ double columnTop(double frictionAngle, double cohesion, double height, double dx
   const double first = top();
   double t = 0;
   while (t < endTime - 1e-9) {
-    t += 0.05;
+    t += chunk;
     advanceTo(w, t);
     if (top() < stopBelow * first) break;
   }
@@ -221,24 +222,29 @@ TEST(Validation, CriticalHeightHoldsAtHalfTheSpacing) {
   EXPECT_LT(columnTop(phi, c, 2 * Hc, 0.0025, 1.0, 0.8), 0.8);
 }
 
-// Issue gate (step independence): halving the step moves the height of the
-// column at 2 H_c, once it has failed, by less than 3 % (phi = 25 degrees,
-// H_c = 8 cm, read at 0.5 s, not stopped once it has lost 20 %: its top is then
-// at rest, 0.467 H0 at 0.5 s and 0.466 at 1 s). The column at 0.5 H_c, which
-// stands, keeps its top to 1e-4 with either step (0.99843 and 0.99841 after 1 s),
-// so it is left to the gate above.
+// Issue gate (step independence): halving the step, or cutting the steps at
+// other times (the run advanced in 1/24 s chunks, as frames at 24 fps cut
+// them, instead of 0.05 s), moves the height of the column at 2 H_c, once it
+// has failed, by less than 3 % (phi = 25 degrees, H_c = 8 cm, read at 0.5 s,
+// not stopped once it has lost 20 %: its top is then at rest, 0.467 H0 at
+// 0.5 s and 0.466 at 1 s). The column at 0.5 H_c, which stands, keeps its top
+// to 1e-4 with either step (0.99843 and 0.99841 after 1 s), so it is left to
+// the gate above.
 TEST(Validation, CriticalHeightIsIndependentOfTheStep) {
   const double phi = 25, Hc = 0.08, c = cohesionFor(phi, Hc), dx = 0.005;
   double stepsPerSecond = 0, halfStepsPerSecond = 0;
   const double top = columnTop(phi, c, 2 * Hc, dx, 0.5, 0.0, {}, &stepsPerSecond);
   const double halfStep = columnTop(phi, c, 2 * Hc, dx, 0.5, 0.0,
-                                    {"simulation.maxTimeStep=" + std::to_string(0.5 / stepsPerSecond)},
+                                    {"simulation.maxTimeStep=" + test::figure(0.5 / stepsPerSecond)},
                                     &halfStepsPerSecond);
+  const double frames = columnTop(phi, c, 2 * Hc, dx, 0.5, 0.0, {}, nullptr, 1.0 / 24);
   RecordProperty("top", test::figure(top));
   RecordProperty("topHalfStep", test::figure(halfStep));
+  RecordProperty("topFrames24", test::figure(frames));
   EXPECT_GT(halfStepsPerSecond, 1.9 * stepsPerSecond);
   EXPECT_LT(top, 0.8);  // it failed
   EXPECT_NEAR(halfStep / top, 1, 0.03) << halfStep << " against " << top;
+  EXPECT_NEAR(frames / top, 1, 0.03) << frames << " against " << top;
 }
 
 // Where a water column soaks a dry bed (the first run: 12 cm of water on a
