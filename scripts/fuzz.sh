@@ -9,12 +9,26 @@ seconds=${1:-60}
 CXX=clang++ cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSILT_FUZZ=ON -DSILT_NATIVE=OFF -DSILT_PYTHON=OFF \
   -DSILT_BUILD_TESTS=OFF -DSILT_BUILD_BENCHMARKS=OFF > /dev/null
 cmake --build build-fuzz -j2 --target fuzz_scene fuzz_obj fuzz_ply
-for target in scene obj ply; do
+# Each fuzzer runs on one core, so two run at once (the scene parser and the
+# OBJ reader, then the PLY reader): each still gets SECONDS of a core.
+fuzz() {
+  target=$1
   scratch=build-fuzz/corpus-$target
   mkdir -p "$scratch"
-  echo "fuzz: $target for $seconds s"
   ASAN_OPTIONS=detect_leaks=1 build-fuzz/fuzz_$target -max_total_time="$seconds" -max_len=65536 \
-    -artifact_prefix=build-fuzz/crash-$target- -print_final_stats=1 "$scratch" tests/fuzz_corpus/$target 2>&1 |
-    grep -E "stat::number_of_executed_units|ERROR|SUMMARY|Done" || true
+    -artifact_prefix=build-fuzz/crash-$target- -print_final_stats=1 "$scratch" tests/fuzz_corpus/$target \
+    > build-fuzz/fuzz-$target.log 2>&1 || true
+}
+report() {
+  target=$1
+  echo "fuzz: $target for $seconds s"
+  grep -E "stat::number_of_executed_units|ERROR|SUMMARY|Done" build-fuzz/fuzz-$target.log || true
   if ls build-fuzz/crash-$target-* > /dev/null 2>&1; then echo "fuzz: $target crashed"; exit 1; fi
-done
+}
+fuzz scene &
+fuzz obj &
+wait
+report scene
+report obj
+fuzz ply
+report ply

@@ -225,19 +225,19 @@ TEST(Validation, CriticalHeightHoldsAtHalfTheSpacing) {
 // Issue gate (step independence): halving the step, or cutting the steps at
 // other times (the run advanced in 1/24 s chunks, as frames at 24 fps cut
 // them, instead of 0.05 s), moves the height of the column at 2 H_c, once it
-// has failed, by less than 3 % (phi = 25 degrees, H_c = 8 cm, read at 0.5 s,
-// not stopped once it has lost 20 %: its top is then at rest, 0.467 H0 at
-// 0.5 s and 0.466 at 1 s). The column at 0.5 H_c, which stands, keeps its top
-// to 1e-4 with either step (0.99843 and 0.99841 after 1 s), so it is left to
-// the gate above.
+// has failed, by less than 3 % (phi = 25 degrees, H_c = 8 cm, read at 0.4 s,
+// not stopped once it has lost 20 %: its top is then at rest, 0.4666 H0 from
+// 0.35 to 0.5 s and 0.4663 at 1 s). The column at 0.5 H_c, which stands,
+// keeps its top to 1e-4 with either step (0.99843 and 0.99841 after 1 s), so
+// it is left to the gate above.
 TEST(Validation, CriticalHeightIsIndependentOfTheStep) {
   const double phi = 25, Hc = 0.08, c = cohesionFor(phi, Hc), dx = 0.005;
   double stepsPerSecond = 0, halfStepsPerSecond = 0;
-  const double top = columnTop(phi, c, 2 * Hc, dx, 0.5, 0.0, {}, &stepsPerSecond);
-  const double halfStep = columnTop(phi, c, 2 * Hc, dx, 0.5, 0.0,
+  const double top = columnTop(phi, c, 2 * Hc, dx, 0.4, 0.0, {}, &stepsPerSecond);
+  const double halfStep = columnTop(phi, c, 2 * Hc, dx, 0.4, 0.0,
                                     {"simulation.maxTimeStep=" + test::figure(0.5 / stepsPerSecond)},
                                     &halfStepsPerSecond);
-  const double frames = columnTop(phi, c, 2 * Hc, dx, 0.5, 0.0, {}, nullptr, 1.0 / 24);
+  const double frames = columnTop(phi, c, 2 * Hc, dx, 0.4, 0.0, {}, nullptr, 1.0 / 24);
   RecordProperty("top", test::figure(top));
   RecordProperty("topHalfStep", test::figure(halfStep));
   RecordProperty("topFrames24", test::figure(frames));
