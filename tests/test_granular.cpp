@@ -182,8 +182,9 @@ double totalMass(const World& w) {
   return mass;
 }
 
-// A collapse is over when its grains are at rest: advance in 0.05 s chunks
-// until the kinetic energy has stayed under restKinetic at two checks in a row
+// A collapse is over when its grains are at rest: advance in chunks (0.05 s
+// unless given; each chunk's end cuts a step, as a frame time does) until the
+// kinetic energy has stayed under restKinetic at two checks in a row
 // (one check could catch the pile between two slides), or to endTime. The
 // deposit front is then final to a bin: the a = 2 pile reaches this rest at
 // 0.45 s, its fastest grain moves 3.3 mm (under a 5 mm bin) in the second

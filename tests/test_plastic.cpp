@@ -156,7 +156,10 @@ namespace {
 // A moist column L0 = 5 cm long against the channel's end wall, in a slice
 // four particles thick whose side faces slip (plane strain), at S = 0.2: with c_dry = 0 and
 // S' = 0.4, LD09 eq. 6 gives it c = c_wet / 2. Returns the top of its back
-// half over its first height, at endTime or as soon as it is under stopBelow.
+// half over its first height, at endTime or as soon as it is under stopBelow
+// (checked after each chunk of simulated time, whose end cuts a step as a
+// frame time does). extra: overrides added after the column's own;
+// stepsPerSecond, where given, receives the run's steps per simulated second.
 double columnTop(double frictionAngle, double cohesion, double height, double dx, double endTime,
                  double stopBelow, const std::vector<std::string>& extra = {}, double* stepsPerSecond = nullptr,
                  double chunk = 0.05) {
