@@ -117,3 +117,22 @@ TEST(Dfsph, ChebyshevHoldsTheDensityInFewerIterations) {
   EXPECT_EQ(one.second, two.second);
   EXPECT_TRUE(one.first == two.first);
 }
+
+// A target within rounding of the clock (3 x 0.1 summed in binary is
+// 0.30000000000000004, a frame time at 30 fps is 0.3) is reached without a
+// step. A step of 5e-17 s asked DFSPH for the pressure that removes the
+// density error in that time, ~1/dt^2; the next step then failed with a step
+// of 4e-15 s (a standing druckerPrager column, found in a script that advanced
+// in chunks of 0.1 s through the Python module).
+TEST(Dfsph, ATargetWithinRoundingOfNowTakesNoStep) {
+  World w = test::loadWorld("scenes/dam_break.json", kDamBreak);
+  advanceTo(w, 0.3);
+  const std::uint64_t steps = w.steps;
+  const double sum = 0.1 + 0.1 + 0.1;
+  ASSERT_GT(sum, 0.3);  // the case: a target a few ulps past now
+  advanceTo(w, sum);
+  EXPECT_EQ(w.steps, steps);
+  EXPECT_EQ(w.time, sum);
+  advanceTo(w, 0.35);
+  EXPECT_LT(meanCompression(w), 1e-3);
+}

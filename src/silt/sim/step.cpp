@@ -121,6 +121,14 @@ bool advanceTo(World& world, double endTime, const std::function<bool()>& stop) 
     }
     // Land exactly on the frame time without a sliver of a step.
     const double remaining = endTime - world.time;
+    // A target within rounding of now (a frame time and a caller's sum of
+    // chunks that differ in the last bits) is reached without a step: a step of
+    // 1e-17 s asks DFSPH for the pressure that removes the density error in
+    // that time, ~1/dt^2, and the sand stages then read it.
+    if (remaining < 1e-6 * double(dt)) {
+      world.time = endTime;
+      break;
+    }
     const bool last = remaining <= double(dt);
     if (last) dt = Real(remaining);
     else if (remaining < 1.5 * double(dt)) dt = Real(0.5 * remaining);
