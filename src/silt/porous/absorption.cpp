@@ -10,15 +10,20 @@ std::size_t absorbWater(ParticleStore& particles, const NeighbourLists& neighbou
                         const std::vector<MaterialParams>& materials, const AbsorptionParams& params, Real dt,
                         std::vector<char>& remove, AbsorptionScratch& scratch) {
   const std::size_t n = particles.size();
-  remove.assign(n, 0);
-  if (params.waterMaterial < 0) return 0;
+  if (params.waterMaterial < 0) {
+    remove.assign(n, 0);
+    return 0;
+  }
   const MaterialIndex water = MaterialIndex(params.waterMaterial);
-  scratch.fluidLimit.assign(n, 0);
-  scratch.sandLimit.assign(n, 0);
-  scratch.exactRatio.assign(n, 0);
-  scratch.given.assign(n, 0);
-  scratch.gain.assign(n, 0);
-  scratch.momentumGain.assign(n, Vec3d::Zero());
+  // Zeroed in the first pass below, in parallel, rather than by seven serial
+  // fills of n values each step.
+  remove.resize(n);
+  scratch.fluidLimit.resize(n);
+  scratch.sandLimit.resize(n);
+  scratch.exactRatio.resize(n);
+  scratch.given.resize(n);
+  scratch.gain.resize(n);
+  scratch.momentumGain.resize(n);
   const MaterialIndex* mat = particles.material.data();
   const Vec3* x = particles.position.data();
   const double w0 = kernel.valueAtZero();
@@ -46,6 +51,9 @@ std::size_t absorbWater(ParticleStore& particles, const NeighbourLists& neighbou
   // so equal index ranges would be unequal work. Each iteration writes only its own particle.
 #pragma omp parallel for schedule(dynamic, 256)
   for (std::size_t i = 0; i < n; ++i) {
+    remove[i] = 0;
+    scratch.fluidLimit[i] = scratch.sandLimit[i] = scratch.exactRatio[i] = scratch.given[i] = scratch.gain[i] = 0;
+    scratch.momentumGain[i].setZero();
     char touches = 0;
     const bool sand = isSand(std::uint32_t(i)), fluid = mat[i] == water;
     if (sand || fluid)

@@ -109,9 +109,10 @@ double diffuseStoredWater(ParticleStore& particles, const NeighbourLists& neighb
     const Real relative = std::min(Real(1), std::max(Real(0), donorSaturation));
     return scratch.conductance[slot] * relative * dPhi;
   };
-  // Pass 1: every pair flux of i's list, kept for pass 2, and the
-  // positivity limiter of each donor from its total outflow.
-  scratch.pairFlux.resize(neighbours.index.size());
+  // Pass 1: every pair flux of i's list and the positivity limiter of each
+  // donor from its total outflow. Pass 2 recomputes the fluxes it needs from
+  // the same inputs (the same bits): storing one per slot doubled the pair
+  // loops' memory traffic, which bound the stage on two threads.
   // Whether any donor is limited (alpha_i < 1). Where none is, every pair's
   // limited flux is its flux, and pass 2 reduces to the net that pass 1
   // summed in the same order (the same bits), so its pair loop is skipped.
@@ -144,7 +145,6 @@ double diffuseStoredWater(ParticleStore& particles, const NeighbourLists& neighb
     for (std::uint32_t k = neighbours.begin(i); k < neighbours.end(i); ++k) {
       const std::uint32_t j = neighbours.index[k];
       const Real q = scratch.conductance[k] != 0 ? pairFlux(i, j, k) : Real(0);
-      scratch.pairFlux[k] = q;
       out += std::max(Real(0), q);
       if (q != 0) net += double(q);  // pass 2's sum with every alpha = 1
     }
@@ -184,8 +184,9 @@ double diffuseStoredWater(ParticleStore& particles, const NeighbourLists& neighb
     }
     if (anyLimited) {
       for (std::uint32_t k = neighbours.begin(i); k < neighbours.end(i); ++k) {
-        const Real q = scratch.pairFlux[k];
-        if (q != 0) net += double(q > 0 ? scratch.limiter[i] * q : scratch.limiter[neighbours.index[k]] * q);
+        const std::uint32_t j = neighbours.index[k];
+        const Real q = scratch.conductance[k] != 0 ? pairFlux(i, j, k) : Real(0);
+        if (q != 0) net += double(q > 0 ? scratch.limiter[i] * q : scratch.limiter[j] * q);
       }
     } else {
       net = scratch.unlimitedNet[i];

@@ -18,7 +18,6 @@ struct PorousScratch {
   std::vector<Real> limiter;     // alpha_i = min(1, m_f / (dt Out_i))
   std::vector<double> change;  // double, so that the antisymmetric exchange sums to zero to rounding
   std::vector<double> unlimitedNet;  // sum_j Q_ij per particle, the net outflow where no donor is limited
-  std::vector<Real> pairFlux;  // Q_ij per neighbour-list slot, computed once per exchange
   // Per neighbour-list slot of a sand pair, what only the positions set:
   // -rho_w (2 Kbar / mu_w) V_i V_j (x_ij . grad W) / (r^2 + 0.01 h^2). Computed
   // for a particle the first time it exchanges in a step, then shared by the

@@ -18,16 +18,18 @@ EmissionResult emitWater(ParticleStore& particles, const NeighbourLists& neighbo
                          const CubicSplineKernel& kernel, const std::vector<MaterialParams>& materials,
                          const EmissionParams& params, const std::vector<char>& leaving, EmissionScratch& scratch) {
   const std::size_t n = particles.size();
-  scratch.excess.assign(n, 0);
-  scratch.candidate.assign(n, 0);
+  // Set in pass 1, in parallel, rather than by ten serial fills of n values
+  // each step.
+  scratch.excess.resize(n);
+  scratch.candidate.resize(n);
   scratch.outward.resize(n);
-  scratch.shareWeight.assign(n, 0);
-  scratch.available.assign(n, 0);
-  scratch.fired.assign(n, 0);
-  scratch.fraction.assign(n, 0);
-  scratch.mergeTarget.assign(n, -1);
-  scratch.taken.assign(n, 0);
-  scratch.momentum.assign(n, Vec3d::Zero());
+  scratch.shareWeight.resize(n);
+  scratch.available.resize(n);
+  scratch.fired.resize(n);
+  scratch.fraction.resize(n);
+  scratch.mergeTarget.resize(n);
+  scratch.taken.resize(n);
+  scratch.momentum.resize(n);
   scratch.spawns.clear();
   EmissionResult result;
   const Vec3* x = particles.position.data();
@@ -41,6 +43,11 @@ EmissionResult emitWater(ParticleStore& particles, const NeighbourLists& neighbo
   // so equal index ranges would be unequal work. Each iteration writes only its own particle.
 #pragma omp parallel for schedule(dynamic, 256) reduction(|| : anyCandidate)
   for (std::size_t i = 0; i < n; ++i) {
+    scratch.excess[i] = scratch.available[i] = scratch.fraction[i] = scratch.taken[i] = 0;
+    scratch.candidate[i] = scratch.fired[i] = 0;
+    scratch.shareWeight[i] = 0;
+    scratch.mergeTarget[i] = -1;
+    scratch.momentum[i].setZero();
     if (!isSand(i)) continue;
     const MaterialParams& m = materials[mat[i]];
     const double capacity = double(params.waterDensity) * m.porosity * volume;
