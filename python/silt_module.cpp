@@ -5,7 +5,10 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstring>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -159,7 +162,15 @@ PYBIND11_MODULE(_silt, m) {
       .def(
           "advance_to",
           [](silt::Simulation& s, double t) {
-            if (!(t >= s.time())) throw py::value_error("advance_to: t must be >= the current time");
+            // A target a few ulps before now (0.1 * 3 against 0.1 + 0.1 + 0.1) is
+            // where the simulation already is; one further back is an error.
+            const double slack = 1e-12 * std::max(1.0, std::abs(s.time()));
+            if (!(t >= s.time() - slack)) {
+              std::ostringstream message;
+              message.precision(17);
+              message << "advance_to: t = " << t << " s is before the simulation's time, " << s.time() << " s";
+              throw py::value_error(message.str());
+            }
             SignalWatch watch;
             bool done;
             {

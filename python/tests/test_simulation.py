@@ -92,8 +92,24 @@ def test_bad_overrides_and_dicts_name_the_path_found_and_allowed():
     with pytest.raises(TypeError):
         silt.load_scene(SCENE, overrides=["simulation.endTime=1"])
     sim = small_simulation()
-    with pytest.raises(ValueError):
+    with pytest.raises(ValueError, match=r"t = -1 s is before the simulation's time, 0 s"):
         sim.advance_to(-1.0)
+
+
+def test_times_that_differ_by_rounding_take_no_step():
+    # 0.1 + 0.1 + 0.1 is 0.30000000000000004, a few ulps past 0.3, the frame time at 30 fps:
+    # asking for 0.3 afterwards is where the simulation already is.
+    sim = small_simulation()
+    t = 0.0
+    for _ in range(3):
+        t += 0.1
+        sim.advance_to(t)
+    steps = sim.steps
+    sim.advance_to(0.3)  # a few ulps before now: already there
+    assert sim.steps == steps
+    assert sim.time == t
+    with pytest.raises(ValueError, match="before the simulation's time"):
+        sim.advance_to(0.29)
 
 
 def test_ctrl_c_stops_between_steps_and_the_simulation_goes_on():
