@@ -162,8 +162,9 @@ PYBIND11_MODULE(_silt, m) {
       .def(
           "advance_to",
           [](silt::Simulation& s, double t) {
-            // A target a few ulps before now (0.1 * 3 against 0.1 + 0.1 + 0.1) is
-            // where the simulation already is; one further back is an error.
+            // A target a few ulps before now (0.3 after advancing to 0.1 + 0.1 + 0.1,
+            // which is 0.30000000000000004) is where the simulation already is; one
+            // further back is an error.
             const double slack = 1e-12 * std::max(1.0, std::abs(s.time()));
             if (!(t >= s.time() - slack)) {
               std::ostringstream message;

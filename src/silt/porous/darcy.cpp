@@ -111,8 +111,8 @@ double diffuseStoredWater(ParticleStore& particles, const NeighbourLists& neighb
   };
   // Pass 1: every pair flux of i's list and the positivity limiter of each
   // donor from its total outflow. Pass 2 recomputes the fluxes it needs from
-  // the same inputs (the same bits): storing one per slot doubled the pair
-  // loops' memory traffic, which bound the stage on two threads.
+  // the same inputs (the same bits), which is cheaper than writing one per
+  // neighbour slot in every substep (measured on fig. 4, CHANGELOG.md).
   // Whether any donor is limited (alpha_i < 1). Where none is, every pair's
   // limited flux is its flux, and pass 2 reduces to the net that pass 1
   // summed in the same order (the same bits), so its pair loop is skipped.
