@@ -176,11 +176,12 @@ double columnTop(double frictionAngle, double cohesion, double height, double dx
   World w = test::loadWorld("scenes/sand_column.json", overrides);
   auto top = [&] { return test::columnTop(w); };
   const double first = top();
-  double t = 0;
-  while (t < endTime - 1e-9) {
-    t += chunk;
+  // Chunk k ends at k chunk, the last at endTime itself (a sum of chunks
+  // would drift, and 1/24 s chunks would run past endTime to 10/24 s).
+  for (int k = 1;; ++k) {
+    const double t = std::min(endTime, chunk * k);
     advanceTo(w, t);
-    if (top() < stopBelow * first) break;
+    if (t >= endTime || top() < stopBelow * first) break;
   }
   EXPECT_EQ(w.ledger.removedCount[0], 0u);
   if (stepsPerSecond) *stepsPerSecond = double(w.steps) / w.time;
