@@ -251,6 +251,48 @@ TEST(Validation, CriticalHeightIsIndependentOfTheStep) {
   EXPECT_NEAR(frames / top, 1, 0.03) << frames << " against " << top;
 }
 
+// With DFSPH, sand at rest keeps its density: the column at 0.5 H_c (phi = 25
+// degrees, H_c = 8 cm) of the gate above, over 0.3 s, its interior (1-4 cm
+// from the back wall, from 0.8 cm over the floor to 1.2 cm under the top)
+// within 0.2 % of its rest density in the median, four times the density
+// solve's tolerance. Solved one after the other, the pressure solve and the
+// stress solve each undo the other's volumetric part, and the same column
+// loses more than that (0.6 % by 0.2 s, 1 % by 0.6 s): the sequential coupling
+// must fail the same bound, so that the measure can tell.
+double standingColumnDensity(const std::string& coupling) {
+  const double phi = 25, Hc = 0.08, c = cohesionFor(phi, Hc), dx = 0.005, height = 0.5 * Hc;
+  const std::string sand = R"({"type":"sand","density":1600,"frictionAngle":)" + std::to_string(phi) +
+                           R"(,"cohesionWet":)" + std::to_string(2 * c) + R"(,"granularModel":"druckerPrager"})";
+  const std::string slice = std::to_string(4 * dx);
+  World w = test::loadWorld(
+      "scenes/sand_column.json",
+      {"simulation.particleSpacing=" + std::to_string(dx), "materials.sand=" + sand,
+       "bodies.0.box.max=[0.05," + std::to_string(height) + "," + slice + "]", "bodies.0.saturation=0.2",
+       "boundaries.0.box.max=[0.4," + std::to_string(height + 0.02) + "," + slice + "]",
+       "domain.max=[0.42," + std::to_string(height + 0.04) + ",0.04]", "simulation.pressureSolver=\"dfsph\"",
+       "simulation.viscositySolver=\"implicit\"", "simulation.granularCoupling=\"" + coupling + "\""});
+  advanceTo(w, 0.3);
+  std::vector<double> ratios;
+  const ParticleStore& ps = w.particles;
+  for (std::size_t i = 0; i < ps.size(); ++i) {
+    const Vec3& x = ps.position[i];
+    if (x.x() > 0.01 && x.x() < 0.04 && x.y() > 0.008 && x.y() < height - 0.012)
+      ratios.push_back(ps.density[i] / particleRestDensity(w.materials[ps.material[i]], ps.mass[i]));
+  }
+  EXPECT_GT(ratios.size(), 50u);
+  std::nth_element(ratios.begin(), ratios.begin() + ratios.size() / 2, ratios.end());
+  return ratios[ratios.size() / 2];
+}
+
+TEST(Validation, StandingSandKeepsItsDensityWithDfsph) {
+  const double joint = standingColumnDensity("joint");
+  const double sequential = standingColumnDensity("sequential");
+  RecordProperty("joint", test::figure(joint));
+  RecordProperty("sequential", test::figure(sequential));
+  EXPECT_NEAR(joint, 1, 0.002);
+  EXPECT_LT(sequential, 0.998);  // the measure sees the dilation
+}
+
 // Where a water column soaks a dry bed (the first run: 12 cm of water on a
 // 1 cm bed, a moist castle beside it), the bed's grains are pushed, not thrown:
 // over the first 0.05 s the sand moves at under a tenth of the water's speed

@@ -34,6 +34,18 @@ TEST(Stages, SceneSettingsAddTheirStages) {
                                                 "materials.sand.granularModel=\"druckerPrager\""}),
             "neighbours, darcy flow, absorption, sand emission, material laws, density, non-pressure forces, "
             "pressure, velocity, wall friction, stickiness, plastic stress, positions, emit and remove");
+  // With DFSPH the stress solve runs jointly with a correction of the density pressure and the wall friction.
+  EXPECT_EQ(stagesOf("scenes/fig1_bunny.json", {"simulation.viscositySolver=explicit", "simulation.xsph=0",
+                                                "simulation.pressureSolver=\"dfsph\"",
+                                                "materials.sand.granularModel=\"druckerPrager\""}),
+            "neighbours, darcy flow, absorption, sand emission, material laws, density, non-pressure forces, "
+            "pressure, velocity, stickiness, plastic stress with pressure, positions, emit and remove");
+  EXPECT_EQ(stagesOf("scenes/fig1_bunny.json", {"simulation.viscositySolver=explicit", "simulation.xsph=0",
+                                                "simulation.pressureSolver=\"dfsph\"",
+                                                "simulation.granularCoupling=\"sequential\"",
+                                                "materials.sand.granularModel=\"druckerPrager\""}),
+            "neighbours, darcy flow, absorption, sand emission, material laws, density, non-pressure forces, "
+            "pressure, velocity, wall friction, stickiness, plastic stress, positions, emit and remove");
   // The drag between water and sand comes after the velocity, before the sand's own stages.
   EXPECT_EQ(stagesOf("scenes/fig1_bunny.json", {"simulation.viscositySolver=explicit", "simulation.xsph=0",
                                                 "simulation.interphaseDrag=\"darcyForchheimer\""}),

@@ -63,4 +63,95 @@ void applyWallFriction(ParticleStore& particles, const BoundaryParticles& bounda
   }
 }
 
+namespace {
+// The normal part of the wall's pressure acceleration on sand particle i,
+// at least 0 (the same sum as applyWallFriction's).
+Real wallFrictionNormalAcceleration(const ParticleStore& particles, const BoundaryParticles& boundary,
+                            const NeighbourLists& boundaryNeighbours, const CubicSplineKernel& kernel,
+                            const MaterialParams& mi, std::size_t i, const Vec3& normal) {
+  const Vec3 xi = particles.position[i];
+  const Real rho = particles.density[i], rho0 = particleRestDensity(mi, particles.mass[i]);
+  const Real porePressure = particles.porePressure[i];
+  const Real effectivePressure = particles.pressure[i] - porePressure;
+  Vec3 wallAcceleration = Vec3::Zero();
+  for (std::uint32_t k = boundaryNeighbours.begin(i); k < boundaryNeighbours.end(i); ++k) {
+    const std::uint32_t b = boundaryNeighbours.index[k];
+    const Vec3 xib = xi - boundary.position[b];
+    const Vec3 gradW = kernel.gradient(xib, xib.norm());
+    wallAcceleration -= rho0 * boundary.volume[b] *
+                        (effectivePressure / (rho * rho) + (boundary.pressure[b] - porePressure) / (rho0 * rho0)) *
+                        gradW;
+  }
+  return std::max(Real(0), wallAcceleration.dot(normal));
+}
+}  // namespace
+
+void beginWallFrictionSolve(const ParticleStore& particles, const BoundaryParticles& boundary,
+                            const NeighbourLists& boundaryNeighbours, const CubicSplineKernel& kernel,
+                            const std::vector<MaterialParams>& materials, Real contactDistance,
+                            WallFrictionSolveScratch& scratch) {
+  const Real contact2 = contactDistance * contactDistance;
+  const std::size_t n = particles.size();
+  scratch.normal.assign(n, Vec3::Zero());
+  scratch.friction.assign(n, Real(0));
+  scratch.touching.assign(n, 0);
+  scratch.normalChange.assign(n, Real(0));
+  scratch.tangentialChange.assign(n, Vec3::Zero());
+#pragma omp parallel for schedule(dynamic, 256)
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!materials[particles.material[i]].isSand || boundaryNeighbours.begin(i) == boundaryNeighbours.end(i))
+      continue;
+    Vec3 away = Vec3::Zero();
+    Real frictionSum = 0, weightSum = 0, nearest2 = std::numeric_limits<Real>::max();
+    for (std::uint32_t k = boundaryNeighbours.begin(i); k < boundaryNeighbours.end(i); ++k) {
+      const std::uint32_t b = boundaryNeighbours.index[k];
+      const Vec3 xib = particles.position[i] - boundary.position[b];
+      const Real r2 = xib.squaredNorm(), r = std::sqrt(r2);
+      nearest2 = std::min(nearest2, r2);
+      away -= boundary.volume[b] * kernel.gradient(xib, r);
+      const Real w = kernel.value(r);
+      frictionSum += w * boundary.sandFriction[b];
+      weightSum += w;
+    }
+    const Real awayNorm = away.norm();
+    if (awayNorm <= 0 || weightSum <= 0) continue;
+    scratch.normal[i] = away / awayNorm;
+    scratch.friction[i] = frictionSum / weightSum;
+    scratch.touching[i] = nearest2 < contact2;
+  }
+}
+
+void wallFrictionIteration(const ParticleStore& particles, const BoundaryParticles& boundary,
+                           const NeighbourLists& boundaryNeighbours, const CubicSplineKernel& kernel,
+                           const std::vector<MaterialParams>& materials, Real dt, std::vector<Vec3>& current,
+                           std::vector<Vec3>& base, WallFrictionSolveScratch& scratch) {
+  const std::size_t n = particles.size();
+#pragma omp parallel for schedule(dynamic, 256)
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec3& normal = scratch.normal[i];
+    if (normal.squaredNorm() == 0) continue;
+    Vec3 v = current[i];
+    Vec3 change = Vec3::Zero();
+    if (scratch.touching[i]) {  // inelastic contact: no approach within contactDistance
+      const Real stop = std::max(Real(0), scratch.normalChange[i] - v.dot(normal));
+      change += (stop - scratch.normalChange[i]) * normal;
+      scratch.normalChange[i] = stop;
+    }
+    v += change;
+    const Real capacity =
+        scratch.friction[i] *
+        (dt * wallFrictionNormalAcceleration(particles, boundary, boundaryNeighbours, kernel, materials[particles.material[i]],
+                                     i, normal) +
+         scratch.normalChange[i]);
+    const Vec3 tangential = v - v.dot(normal) * normal;
+    Vec3 target = scratch.tangentialChange[i] - tangential;
+    const Real size = target.norm();
+    if (size > capacity) target *= (size > 0 ? capacity / size : Real(0));
+    change += target - scratch.tangentialChange[i];
+    scratch.tangentialChange[i] = target;
+    current[i] += change;
+    base[i] += change;
+  }
+}
+
 }  // namespace silt

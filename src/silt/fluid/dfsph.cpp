@@ -261,6 +261,67 @@ void DfsphSolver::addPressureAccelerations(FluidSystem& s, Real dt, PressureSolv
                               s.gravity);
 }
 
+// The constant-density solve's relaxed, projected Jacobi iteration (solve
+// below), continued on velocities that another solve has changed since: the
+// residual r_i = s_i(current) + c_i keeps the clamp offsets c_i of the step's
+// solve (an expanded particle is still asked for no change from its state
+// before any pressure, so expansion that the other solve makes counts as
+// residual that lowers q_i), and the pressure's velocity change goes into
+// both base and current.
+bool DfsphSolver::densityCorrectionIteration(FluidSystem& s, Real dt, std::vector<Vec3>& current,
+                                             std::vector<Vec3>& base, PressureSolveReport& report) {
+  ParticleStore& ps = s.particles;
+  const std::size_t n = ps.size();
+  if (n == 0 || total_.size() != n) return true;
+  const Real invDt2 = Real(1) / (dt * dt);
+  constexpr Real kRelaxation = 0.5;
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) increment_[i] = source(s, i, dt, true, current) + clampOffset_[i];
+  // The residual of the projected system: |r_i| where q_i > 0 (an expansion
+  // that the other solve made under a pressure counts), max(0, r_i) where q_i = 0.
+  report.densityError = orderedSum(n, partial_, [&](std::size_t i) {
+                          const Real r = total_[i] > 0 ? std::abs(increment_[i]) : std::max(Real(0), increment_[i]);
+                          return r / gradients_.restDensity[i];
+                        }) /
+                        double(n);
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
+    const Real updated = std::max(Real(0), total_[i] + kRelaxation * increment_[i] * invDt2 * inverseDiagonal_[i]);
+    increment_[i] = updated - total_[i];
+    total_[i] = updated;
+    const Real delta = ps.density[i] / ps.mass[i];
+    ps.pressure[i] = total_[i] * delta * delta + ps.divergencePressure[i];
+  }
+  extrapolateWallPressure(s, wallWeights_, increment_, wallPressure_);
+  // The wall pressure that the wall friction reads follows (Adami's p_b is
+  // linear in the fluid's pressure; finishDensityCorrection extrapolates it anew).
+  const std::size_t nb = s.boundary.size();
+#pragma omp parallel for schedule(static)
+  for (std::size_t b = 0; b < nb; ++b) s.boundary.pressure[b] = std::max(Real(0), s.boundary.pressure[b] + wallPressure_[b]);
+  correctionVelocity_.assign(n, Vec3::Zero());
+  addPressureVelocity(s, gradients_, increment_, wallPressure_, dt, correctionVelocity_);
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
+    base[i] += correctionVelocity_[i];
+    current[i] += correctionVelocity_[i];
+  }
+  report.densityIterations += 1;
+  return report.densityError <= settings_.densityTolerance;
+}
+
+void DfsphSolver::finishDensityCorrection(FluidSystem& s) {
+  ParticleStore& ps = s.particles;
+  const std::size_t n = ps.size();
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
+    const Real delta = ps.density[i] / ps.mass[i];
+    ps.densityPressure[i] = total_[i] * delta * delta;
+    ps.pressure[i] = ps.densityPressure[i] + ps.divergencePressure[i];
+  }
+  extrapolateBoundaryPressure(s.boundary, ps.position, ps.density, ps.pressure, s.boundaryToFluid, s.kernel,
+                              s.gravity);
+}
+
 // The compression of particle i predicted at the current velocities, kg/m^3
 // per step, before the clamp (positive: compressed):
 // density solve: rho*_i - rho_0,i with rho*_i = rho_i + dt Drho_i/Dt;

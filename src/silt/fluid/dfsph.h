@@ -73,6 +73,10 @@ class DfsphSolver final : public PressureSolver {
   }
   void computeDensity(FluidSystem& system, Real dt, PressureSolveReport& report) override;
   void addPressureAccelerations(FluidSystem& system, Real dt, PressureSolveReport& report) override;
+  bool correctsDensity() const override { return true; }
+  bool densityCorrectionIteration(FluidSystem& system, Real dt, std::vector<Vec3>& current,
+                                  std::vector<Vec3>& base, PressureSolveReport& report) override;
+  void finishDensityCorrection(FluidSystem& system) override;
 
  private:
   Real source(const FluidSystem& system, std::size_t i, Real dt, bool densitySolve,
@@ -90,6 +94,7 @@ class DfsphSolver final : public PressureSolver {
   std::vector<Real> wallPressure_;  // per wall sample, Pa
   std::vector<Real> wallWeights_;  // per boundary-to-fluid slot, q_f -> p_b (wallPressureWeights)
   std::vector<Vec3> predictedVelocity_;
+  std::vector<Vec3> correctionVelocity_;  // densityCorrectionIteration's velocity change
   PairGradients gradients_;
 };
 

@@ -62,6 +62,23 @@ class PressureSolver {
                             const std::vector<MaterialParams>& materials) = 0;
   virtual void computeDensity(FluidSystem& system, Real dt, PressureSolveReport& report) = 0;
   virtual void addPressureAccelerations(FluidSystem& system, Real dt, PressureSolveReport& report) = 0;
+
+  // A solver whose pressure is the solution of a density constraint (DFSPH)
+  // can go on correcting it after addPressureAccelerations, iteration by
+  // iteration, while another solve changes the velocities: the joint solve
+  // of the sand's stress and the pressure (sim/stages.cpp). WCSPH's pressure
+  // is explicit: false, and the two calls below are not made.
+  virtual bool correctsDensity() const { return false; }
+  // One iteration on the constraint of the step's density solve, its residual
+  // evaluated at the velocities `current`, its velocity change added to both
+  // `base` and `current`; particles.pressure follows. Returns whether the
+  // residual it started from was under the density tolerance.
+  virtual bool densityCorrectionIteration(FluidSystem&, Real /*dt*/, std::vector<Vec3>& /*current*/,
+                                          std::vector<Vec3>& /*base*/, PressureSolveReport&) {
+    return true;
+  }
+  // After the last iteration: the warm-start column and the wall pressure.
+  virtual void finishDensityCorrection(FluidSystem&) {}
 };
 
 struct PressureSolverSettings {

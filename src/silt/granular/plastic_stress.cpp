@@ -38,7 +38,61 @@ bool projectOntoYieldSurface(Mat3& deviator, Real yield) {
   return true;
 }
 
-void solvePlasticStress(ParticleStore& particles, const NeighbourLists& neighbours, const CubicSplineKernel& kernel,
+namespace {
+struct SolveView {
+  std::size_t n;
+  const Vec3* x;
+  const Real* m;
+  const Real* rho;
+  const MaterialIndex* mat;
+  const std::vector<MaterialParams>& materials;
+  bool isSand(std::size_t i) const { return materials[mat[i]].isSand; }
+};
+
+SolveView viewOf(const ParticleStore& particles, const std::vector<MaterialParams>& materials) {
+  return {particles.size(), particles.position.data(), particles.mass.data(), particles.density.data(),
+          particles.material.data(), materials};
+}
+
+// (1)'s right side for particle i, from the Shepard mean of p - p_w over the
+// sand around it (sums gathered by the caller's neighbour pass).
+Real yieldStressOf(const ParticleStore& particles, std::size_t i, Real pressureSum, Real weightSum) {
+  const Real invSqrt3 = Real(1) / std::sqrt(Real(3));
+  // The saturation laws give mu = sqrt(3) tan(phi) and c in the sqrt(3) sigma_s
+  // form (MaterialParams); (1) takes tan(phi) and the Mohr-Coulomb c.
+  const Real meanStress =
+      weightSum > 0 ? pressureSum / weightSum : particles.pressure[i] - particles.porePressure[i];
+  return druckerPragerYield(particles.frictionCoefficient[i] * invSqrt3, particles.cohesion[i] * invSqrt3,
+                            meanStress);
+}
+
+// (2): the velocities the stress terms give, out_i = base_i + (dt/rho_i) sum_j V_j
+// (s_i L_i + s_j L_j) grad W_ij: the force whose work is the stress power
+// sum_i V_i s_i : D_i of the corrected D (antisymmetric per pair, so it
+// conserves momentum; with L = I it is the usual symmetric form). Rows that
+// are not sand get base_i. out may be base: row i reads only its own base_i.
+void stressVelocities(const SolveView& view, const NeighbourLists& neighbours, const CubicSplineKernel& kernel,
+                      const std::vector<Mat3>& stressTerm, Real dt, const Vec3* base, Vec3* out) {
+#pragma omp parallel for schedule(dynamic, 256)
+  for (std::size_t i = 0; i < view.n; ++i) {
+    if (!view.isSand(i)) {
+      out[i] = base[i];
+      continue;
+    }
+    Vec3 change = Vec3::Zero();
+    const Mat3& termI = stressTerm[i];
+    for (std::uint32_t k = neighbours.begin(i); k < neighbours.end(i); ++k) {
+      const std::uint32_t j = neighbours.index[k];
+      if (j == i || !view.isSand(j)) continue;
+      const Vec3 xij = view.x[i] - view.x[j];
+      change += (view.m[j] / view.rho[j]) * (termI + stressTerm[j]) * kernel.gradient(xij, xij.norm());
+    }
+    out[i] = base[i] + (dt / view.rho[i]) * change;
+  }
+}
+}  // namespace
+
+void beginPlasticStress(ParticleStore& particles, const NeighbourLists& neighbours, const CubicSplineKernel& kernel,
                         const std::vector<MaterialParams>& materials, const PlasticStressSettings& settings, Real dt,
                         PlasticStressScratch& scratch, PlasticStressReport& report) {
   const std::size_t n = particles.size();
@@ -51,6 +105,9 @@ void solvePlasticStress(ParticleStore& particles, const NeighbourLists& neighbou
   scratch.velocity.resize(n);
   scratch.atYield.resize(n);
   scratch.residual.resize(n);
+  scratch.momentumAge = 0;
+  scratch.lastResidual = std::numeric_limits<Real>::infinity();
+  report = {};
   const Vec3* x = particles.position.data();
   const Vec3* v = particles.velocity.data();
   const Real* m = particles.mass.data();
@@ -58,7 +115,6 @@ void solvePlasticStress(ParticleStore& particles, const NeighbourLists& neighbou
   const MaterialIndex* mat = particles.material.data();
   Mat3* stress = particles.granularStress.data();
   auto isSand = [&](std::size_t i) { return materials[mat[i]].isSand; };
-  const Real invSqrt3 = Real(1) / std::sqrt(Real(3));
 
   // Setup: correction, Jacobi diagonal, yield stress, and the stress carried
   // over, rotated with the sand and brought back within the yield surface.
@@ -96,12 +152,7 @@ void solvePlasticStress(ParticleStore& particles, const NeighbourLists& neighbou
     // with the corrected gradients L_i grad W_ij: sum_j V_j (L g)(L g)^T = L K L^T.
     const Real kappa = (m[i] / rho[i]) * (correction * stiffness * correction.transpose()).trace() / Real(3);
     scratch.jacobiScale[i] = kappa > 0 ? settings.relaxation * rho[i] / (dt * kappa) : Real(0);
-    // The saturation laws give mu = sqrt(3) tan(phi) and c in the sqrt(3) sigma_s
-    // form (MaterialParams); (1) takes tan(phi) and the Mohr-Coulomb c.
-    const Real meanStress =
-        weightSum > 0 ? pressureSum / weightSum : particles.pressure[i] - particles.porePressure[i];
-    scratch.yieldStress[i] = druckerPragerYield(particles.frictionCoefficient[i] * invSqrt3,
-                                                particles.cohesion[i] * invSqrt3, meanStress);
+    scratch.yieldStress[i] = yieldStressOf(particles, i, pressureSum, weightSum);
     const Mat3 velocityGradient = rawGradient * correction;
     const Mat3 spin = Real(0.5) * (velocityGradient - velocityGradient.transpose());
     Mat3 s = deviatoric(stress[i] + dt * (spin * stress[i] - stress[i] * spin));  // Jaumann rotation
@@ -110,79 +161,109 @@ void solvePlasticStress(ParticleStore& particles, const NeighbourLists& neighbou
     scratch.extrapolated[i] = s;
     scratch.stressTerm[i] = s * correction;
   }
+}
 
-  // (2): the velocities the current stresses give, a_i = (1/rho_i) sum_j V_j
-  // (s_i L_i + s_j L_j) grad W_ij: the force whose work is the stress power
-  // sum_i V_i s_i : D_i of the corrected D (antisymmetric per pair, so it
-  // conserves momentum; with L = I it is the usual symmetric form).
-  // The final call writes into particles.velocity itself: row i reads only
-  // its own v*_i there, so the update in place is safe.
-  auto updateVelocities = [&](Vec3* out) {
+void plasticStressVelocities(const ParticleStore& particles, const NeighbourLists& neighbours,
+                             const CubicSplineKernel& kernel, const std::vector<MaterialParams>& materials, Real dt,
+                             PlasticStressScratch& scratch) {
+  stressVelocities(viewOf(particles, materials), neighbours, kernel, scratch.stressTerm, dt,
+                   particles.velocity.data(), scratch.velocity.data());
+}
+
+bool plasticStressIteration(ParticleStore& particles, const NeighbourLists& neighbours,
+                            const CubicSplineKernel& kernel, const std::vector<MaterialParams>& materials,
+                            const PlasticStressSettings& settings, Real dt, bool updateYield,
+                            PlasticStressScratch& scratch, PlasticStressReport& report) {
+  plasticStressVelocities(particles, neighbours, kernel, materials, dt, scratch);
+  return plasticStressUpdate(particles, neighbours, kernel, materials, settings, updateYield, scratch, report);
+}
+
+bool plasticStressUpdate(ParticleStore& particles, const NeighbourLists& neighbours, const CubicSplineKernel& kernel,
+                         const std::vector<MaterialParams>& materials, const PlasticStressSettings& settings,
+                         bool updateYield, PlasticStressScratch& scratch, PlasticStressReport& report) {
+  const SolveView view = viewOf(particles, materials);
+  const std::size_t n = view.n;
+  const Vec3* x = view.x;
+  const Real* m = view.m;
+  const Real* rho = view.rho;
+  Mat3* stress = particles.granularStress.data();
+  auto isSand = [&](std::size_t i) { return view.isSand(i); };
+  // (3) at y_k. The residual is the shear rate that y_k leaves in the sand
+  // that stays inside the surface (sand on the surface may flow).
 #pragma omp parallel for schedule(dynamic, 256)
-    for (std::size_t i = 0; i < n; ++i) {
-      if (!isSand(i)) continue;
-      Vec3 change = Vec3::Zero();
-      const Mat3& termI = scratch.stressTerm[i];
-      for (std::uint32_t k = neighbours.begin(i); k < neighbours.end(i); ++k) {
-        const std::uint32_t j = neighbours.index[k];
-        if (j == i || !isSand(j)) continue;
-        const Vec3 xij = x[i] - x[j];
-        change += (m[j] / rho[j]) * (termI + scratch.stressTerm[j]) * kernel.gradient(xij, xij.norm());
-      }
-      out[i] = v[i] + (dt / rho[i]) * change;
+  for (std::size_t i = 0; i < n; ++i) {
+    scratch.residual[i] = 0;
+    if (!isSand(i) || scratch.jacobiScale[i] == 0) continue;
+    Mat3 rawGradient;
+    if (updateYield) {
+      Real pressureSum = 0, weightSum = 0;
+      rawGradient = sandVelocityGradient(i, scratch.velocity.data(), x, m, rho, neighbours, kernel, isSand,
+                                         [&](std::uint32_t j, const Vec3&, Real r, Real volume, const Vec3&) {
+                                           const Real weight = volume * kernel.value(r);
+                                           pressureSum += weight * (particles.pressure[j] - particles.porePressure[j]);
+                                           weightSum += weight;
+                                         });
+      scratch.yieldStress[i] = yieldStressOf(particles, i, pressureSum, weightSum);
+    } else {
+      rawGradient = sandVelocityGradient(i, scratch.velocity.data(), x, m, rho, neighbours, kernel, isSand);
     }
-  };
-
+    const Mat3 velocityGradient = rawGradient * scratch.gradientCorrection[i];
+    const Mat3 shearRate = deviatoric(Real(0.5) * (velocityGradient + velocityGradient.transpose()));
+    Mat3 s = scratch.extrapolated[i] + scratch.jacobiScale[i] * shearRate;
+    scratch.atYield[i] = projectOntoYieldSurface(s, scratch.yieldStress[i]);
+    if (!scratch.atYield[i]) scratch.residual[i] = std::sqrt(Real(0.5) * shearRate.squaredNorm());
+    scratch.previousStress[i] = stress[i];
+    stress[i] = s;
+  }
+  report.iterations += 1;
   std::vector<double>& partial = scratch.partialSums;
-  report = {};
+  const double staticCount = orderedSum(n, partial, [&](std::size_t i) {
+    return isSand(i) && scratch.jacobiScale[i] != 0 && !scratch.atYield[i] ? 1.0 : 0.0;
+  });
+  const double residualSum = orderedSum(n, partial, [&](std::size_t i) { return scratch.residual[i]; });
+  report.residual = Real(staticCount > 0 ? residualSum / staticCount : 0.0);
+  const bool converged = report.residual <= settings.tolerance;
   // With settings.accelerate, Nesterov's acceleration of the projected iteration (Mazhar et al. 2015,
   // APGD): the strain rate is evaluated at y_k = s_k + theta_k (s_k - s_k-1),
   // theta_k = k / (k + 3), restarted at 0 whenever the residual grows.
   // extrapolated holds y_k and stressTerm y_k L at the top of each iteration (y_0 = s_0).
-  int momentumAge = 0;
-  Real lastResidual = std::numeric_limits<Real>::infinity();
-  for (int iteration = 0; iteration < settings.maxIterations; ++iteration) {
-    updateVelocities(scratch.velocity.data());
-    // (3) at y_k. The residual is the shear rate that y_k leaves in the sand
-    // that stays inside the surface (sand on the surface may flow).
-#pragma omp parallel for schedule(dynamic, 256)
-    for (std::size_t i = 0; i < n; ++i) {
-      scratch.residual[i] = 0;
-      if (!isSand(i) || scratch.jacobiScale[i] == 0) continue;
-      const Mat3 rawGradient = sandVelocityGradient(i, scratch.velocity.data(), x, m, rho, neighbours, kernel, isSand);
-      const Mat3 velocityGradient = rawGradient * scratch.gradientCorrection[i];
-      const Mat3 shearRate = deviatoric(Real(0.5) * (velocityGradient + velocityGradient.transpose()));
-      Mat3 s = scratch.extrapolated[i] + scratch.jacobiScale[i] * shearRate;
-      scratch.atYield[i] = projectOntoYieldSurface(s, scratch.yieldStress[i]);
-      if (!scratch.atYield[i]) scratch.residual[i] = std::sqrt(Real(0.5) * shearRate.squaredNorm());
-      scratch.previousStress[i] = stress[i];
-      stress[i] = s;
-    }
-    report.iterations = iteration + 1;
-    const double staticCount = orderedSum(n, partial, [&](std::size_t i) {
-      return isSand(i) && scratch.jacobiScale[i] != 0 && !scratch.atYield[i] ? 1.0 : 0.0;
-    });
-    const double residualSum = orderedSum(n, partial, [&](std::size_t i) { return scratch.residual[i]; });
-    report.residual = Real(staticCount > 0 ? residualSum / staticCount : 0.0);
-    if (report.residual <= settings.tolerance) break;
-    momentumAge = report.residual > lastResidual ? 0 : momentumAge + 1;
-    lastResidual = report.residual;
-    const Real theta = settings.accelerate ? Real(momentumAge) / Real(momentumAge + 3) : Real(0);
+  scratch.momentumAge = report.residual > scratch.lastResidual ? 0 : scratch.momentumAge + 1;
+  scratch.lastResidual = report.residual;
+  const Real theta = settings.accelerate ? Real(scratch.momentumAge) / Real(scratch.momentumAge + 3) : Real(0);
 #pragma omp parallel for schedule(static)
-    for (std::size_t i = 0; i < n; ++i) {
-      scratch.extrapolated[i] = stress[i] + theta * (stress[i] - scratch.previousStress[i]);
-      scratch.stressTerm[i] = scratch.extrapolated[i] * scratch.gradientCorrection[i];
-    }
+  for (std::size_t i = 0; i < n; ++i) {
+    scratch.extrapolated[i] = stress[i] + theta * (stress[i] - scratch.previousStress[i]);
+    scratch.stressTerm[i] = scratch.extrapolated[i] * scratch.gradientCorrection[i];
   }
+  return converged;
+}
+
+void finishPlasticStress(ParticleStore& particles, const NeighbourLists& neighbours, const CubicSplineKernel& kernel,
+                         const std::vector<MaterialParams>& materials, Real dt, PlasticStressScratch& scratch,
+                         PlasticStressReport& report) {
+  const SolveView view = viewOf(particles, materials);
+  const std::size_t n = view.n;
+  const Mat3* stress = particles.granularStress.data();
   // The velocities of the last s_k itself (not of y_k), and the static flag.
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < n; ++i) {
     scratch.stressTerm[i] = stress[i] * scratch.gradientCorrection[i];
-    particles.rigid[i] = isSand(i) && !scratch.atYield[i] ? 1 : 0;
+    particles.rigid[i] = view.isSand(i) && !scratch.atYield[i] ? 1 : 0;
   }
-  updateVelocities(particles.velocity.data());
-  const double yielding = orderedSum(n, partial, [&](std::size_t i) { return scratch.atYield[i] ? 1.0 : 0.0; });
+  stressVelocities(view, neighbours, kernel, scratch.stressTerm, dt, particles.velocity.data(),
+                   particles.velocity.data());
+  const double yielding =
+      orderedSum(n, scratch.partialSums, [&](std::size_t i) { return scratch.atYield[i] ? 1.0 : 0.0; });
   report.yielding = std::size_t(yielding);
+}
+
+void solvePlasticStress(ParticleStore& particles, const NeighbourLists& neighbours, const CubicSplineKernel& kernel,
+                        const std::vector<MaterialParams>& materials, const PlasticStressSettings& settings, Real dt,
+                        PlasticStressScratch& scratch, PlasticStressReport& report) {
+  beginPlasticStress(particles, neighbours, kernel, materials, settings, dt, scratch, report);
+  for (int iteration = 0; iteration < settings.maxIterations; ++iteration)
+    if (plasticStressIteration(particles, neighbours, kernel, materials, settings, dt, false, scratch, report)) break;
+  finishPlasticStress(particles, neighbours, kernel, materials, dt, scratch, report);
 }
 
 }  // namespace silt

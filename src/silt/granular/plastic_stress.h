@@ -68,6 +68,8 @@ struct PlasticStressScratch {
   std::vector<std::uint8_t> atYield;
   std::vector<Real> residual;  // sqrt(J2(D)) of static sand, 0 elsewhere
   std::vector<double> partialSums;  // orderedSum's per-block partials, kept so that a step does not allocate
+  int momentumAge = 0;               // Nesterov's k since the last restart
+  Real lastResidual = 0;             // the iteration before's residual, for the restart
 };
 
 // sqrt(J2) of a symmetric stress: sqrt(s:s / 2), s its deviator.
@@ -85,9 +87,38 @@ bool projectOntoYieldSurface(Mat3& deviator, Real yield);
 // sand rows only), updating particles.granularStress, particles.velocity and
 // particles.rigid (1 = inside the yield surface, static). Each particle's
 // friction coefficient and cohesion are the saturation laws' (LD09 eq. 6, in
-// the sqrt(3) sigma_s form of MaterialParams).
+// the sqrt(3) sigma_s form of MaterialParams). It is begin, the iterations
+// until converged or settings.maxIterations, then finish.
 void solvePlasticStress(ParticleStore& particles, const NeighbourLists& neighbours, const CubicSplineKernel& kernel,
                         const std::vector<MaterialParams>& materials, const PlasticStressSettings& settings, Real dt,
                         PlasticStressScratch& scratch, PlasticStressReport& report);
+
+// The solve in its parts, for a caller that interleaves its iterations with
+// another solve's (sim/stages.cpp: the joint solve with DFSPH's density
+// constraint). begin: the correction, the Jacobi diagonal, the yield stress
+// and the stress carried over. One iteration: the velocities (2) of the
+// current stress on top of particles.velocity, which the caller may change
+// between iterations, into scratch.velocity (every row), then (3) on them;
+// with updateYield the yield stress follows particles.pressure as it is now.
+// Returns whether the residual is under the tolerance. finish: the velocities
+// of the final stress into particles.velocity, and the static flags.
+void beginPlasticStress(ParticleStore& particles, const NeighbourLists& neighbours, const CubicSplineKernel& kernel,
+                        const std::vector<MaterialParams>& materials, const PlasticStressSettings& settings, Real dt,
+                        PlasticStressScratch& scratch, PlasticStressReport& report);
+bool plasticStressIteration(ParticleStore& particles, const NeighbourLists& neighbours,
+                            const CubicSplineKernel& kernel, const std::vector<MaterialParams>& materials,
+                            const PlasticStressSettings& settings, Real dt, bool updateYield,
+                            PlasticStressScratch& scratch, PlasticStressReport& report);
+// The iteration's two halves: the velocities (2) into scratch.velocity, and
+// (3) on scratch.velocity as it then is (a caller may change it in between).
+void plasticStressVelocities(const ParticleStore& particles, const NeighbourLists& neighbours,
+                             const CubicSplineKernel& kernel, const std::vector<MaterialParams>& materials, Real dt,
+                             PlasticStressScratch& scratch);
+bool plasticStressUpdate(ParticleStore& particles, const NeighbourLists& neighbours, const CubicSplineKernel& kernel,
+                         const std::vector<MaterialParams>& materials, const PlasticStressSettings& settings,
+                         bool updateYield, PlasticStressScratch& scratch, PlasticStressReport& report);
+void finishPlasticStress(ParticleStore& particles, const NeighbourLists& neighbours, const CubicSplineKernel& kernel,
+                         const std::vector<MaterialParams>& materials, Real dt, PlasticStressScratch& scratch,
+                         PlasticStressReport& report);
 
 }  // namespace silt

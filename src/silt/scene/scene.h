@@ -114,6 +114,7 @@ struct SimulationSpec {
   double granularTolerance = 0.01;  // druckerPrager: mean sqrt(J2(D)) of static sand, 1/s, at which the stress solve stops
   int granularIterations = 50;      // druckerPrager: iteration cap per step
   std::string granularAcceleration = "none";  // druckerPrager: "none" (plain projected Jacobi) or "nesterov"
+  std::string granularCoupling = "joint";     // druckerPrager with dfsph: "joint" or "sequential" (sim/stages.cpp)
   std::string interphaseDrag = "none";  // "none", "darcyForchheimer" or "bedShear" (porous/drag.h)
   std::string effectiveStress = "none";  // "none" or "terzaghi" (porous/pore_pressure.h)
   double porePressureTolerance = 1e-3;  // terzaghi: |r| / |b| at which the pore-pressure solve stops

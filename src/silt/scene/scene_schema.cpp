@@ -61,6 +61,12 @@ const std::vector<KeySpec<SimulationSpec>>& simulationKeys() {
        "sand with `\"granularModel\": \"druckerPrager\"`: `\"none\"` runs the stress solve's projected Jacobi "
        "iterations plain; `\"nesterov\"` accelerates them (restarted when the residual grows), and diverged where "
        "water soaks a dry bed (docs/model.md, \"Sand that fails by stress\")"},
+      {"granularCoupling", "–", &S::granularCoupling, 0, 0, "", {"joint", "sequential"},
+       "sand with `\"granularModel\": \"druckerPrager\"` and `dfsph`: `\"joint\"` iterates the stress solve "
+       "together with a correction of the constant-density pressure and the walls' contact and Coulomb friction, so "
+       "that the stress, the pressure and the floor's friction hold at once; `\"sequential\"` solves the pressure "
+       "first, then the wall friction and the stress, which lets static sand dilate at DFSPH's steps (docs/model.md, \"Sand that fails by stress\"). WCSPH's pressure is "
+       "explicit, so with it both are the sequential solve"},
       {"interphaseDrag", "–", &S::interphaseDrag, 0, 0, "", {"none", "darcyForchheimer", "bedShear"},
        "momentum exchange between free water and sand: `\"darcyForchheimer\"`, the Darcy drag μ_w/K with "
        "Ergun's inertial term, per pair of water and sand particles, so that water flowing over and into sand "

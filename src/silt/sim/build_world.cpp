@@ -190,6 +190,8 @@ World buildWorld(const Scene& sceneIn, bool settle) {
   world.plasticSettings.tolerance = Real(scene.simulation.granularTolerance);
   world.plasticSettings.maxIterations = scene.simulation.granularIterations;
   world.plasticSettings.accelerate = scene.simulation.granularAcceleration == "nesterov";
+  world.jointPlasticSolve =
+      scene.simulation.granularCoupling == "joint" && world.pressureSolver->correctsDensity();
   world.interphaseDrag = scene.simulation.interphaseDrag == "darcyForchheimer" ? InterphaseDragLaw::darcyForchheimer
                          : scene.simulation.interphaseDrag == "bedShear"       ? InterphaseDragLaw::bedShear
                                                                                : InterphaseDragLaw::none;

@@ -317,6 +317,53 @@ class PlasticStressStage final : public Stage {
   }
 };
 
+// The same solve iterated jointly with the pressure solver's density
+// constraint and the walls' contact and friction (simulation.granularCoupling
+// "joint", with DFSPH). Each iteration: the stress's velocities on top of the
+// corrected v*; one iteration of the density pressure on them; one of the
+// wall contact and Coulomb friction, with the pressure as it now is; then the
+// stress, with its yield stress from that pressure. Solved one after the
+// other, the pressure solve and the stress solve each undo the other's
+// volumetric part, and static sand dilates at DFSPH's steps; with the wall
+// friction applied before the stress solve, a floor that the stress's load
+// reaches only within the solve holds a sliding block by a third of the
+// Coulomb friction (docs/model.md, "Sand that fails by stress"). Stops when
+// the stress and the density are both converged, or at the stress solve's cap.
+class JointPlasticStressStage final : public Stage {
+ public:
+  const char* name() const override { return "plastic stress with pressure"; }
+  double StageTimes::*timeSlot() const override { return &StageTimes::granular; }
+  void run(World& world, Real dt) override {
+    ParticleStore& ps = world.particles;
+    FluidSystem fluid = fluidSystem(world);
+    PressureSolveReport correction;
+    beginPlasticStress(ps, world.fluidNeighbours, world.kernel, world.materials, world.plasticSettings, dt,
+                       world.plastic, world.plasticReport);
+    beginWallFrictionSolve(ps, world.boundary, world.boundaryNeighbours, world.kernel, world.materials,
+                           world.params.spacing, world.wallFrictionSolve);
+    // Block Gauss-Seidel: each constraint sees the others' latest velocity
+    // changes (evaluated at the same velocities, the stress and the pressure
+    // updates together diverged in the tenth step of a standing column).
+    for (int iteration = 0; iteration < world.plasticSettings.maxIterations; ++iteration) {
+      plasticStressVelocities(ps, world.fluidNeighbours, world.kernel, world.materials, dt, world.plastic);
+      const bool densityDone =
+          world.pressureSolver->densityCorrectionIteration(fluid, dt, world.plastic.velocity, ps.velocity, correction);
+      wallFrictionIteration(ps, world.boundary, world.boundaryNeighbours, world.kernel, world.materials, dt,
+                            world.plastic.velocity, ps.velocity, world.wallFrictionSolve);
+      const bool stressDone = plasticStressUpdate(ps, world.fluidNeighbours, world.kernel, world.materials,
+                                                  world.plasticSettings, true, world.plastic, world.plasticReport);
+      if (stressDone && densityDone) break;
+    }
+    finishPlasticStress(ps, world.fluidNeighbours, world.kernel, world.materials, dt, world.plastic,
+                        world.plasticReport);
+    world.pressureSolver->finishDensityCorrection(fluid);
+    world.granularIterations += std::uint64_t(world.plasticReport.iterations);
+    world.densityIterations += std::uint64_t(correction.densityIterations);
+    world.pressureReport.densityIterations += correction.densityIterations;
+    if (correction.densityIterations > 0) world.pressureReport.densityError = correction.densityError;
+  }
+};
+
 // Coulomb friction of sand on the walls (with LD09's clusters, its rigid
 // particles' share is kept for their cluster).
 class WallFrictionStage final : public Stage {
@@ -414,11 +461,17 @@ StageList buildStages(const World& world, bool settling) {
     add(InterphaseDragStage{});
   if (world.hasSand && hasWater && world.interphaseDrag == InterphaseDragLaw::bedShear) add(BedShearStage{});
   if (world.hasSand && world.plasticSand) {
-    // The walls' friction first: the stress solve then spreads its impulse
-    // over the sand that the stress holds together.
-    add(WallFrictionStage{false});
-    if (world.hasStickyWalls) add(StickinessStage{});
-    add(PlasticStressStage{});
+    if (world.jointPlasticSolve) {
+      // The walls' contact and friction are iterated within the joint solve.
+      if (world.hasStickyWalls) add(StickinessStage{});
+      add(JointPlasticStressStage{});
+    } else {
+      // The walls' friction first: the stress solve then spreads its impulse
+      // over the sand that the stress holds together.
+      add(WallFrictionStage{false});
+      if (world.hasStickyWalls) add(StickinessStage{});
+      add(PlasticStressStage{});
+    }
   } else if (world.hasSand) {
     add(GranularStressStage{});
     add(WallFrictionStage{true});

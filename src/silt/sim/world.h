@@ -102,6 +102,7 @@ struct World {
   bool plasticSand = false;  // its model is "druckerPrager" (else "ld09")
   PlasticStressSettings plasticSettings;  // simulation.granularTolerance, granularIterations
   PlasticStressReport plasticReport;      // the last step's
+  bool jointPlasticSolve = false;  // simulation.granularCoupling "joint" with a solver that corrects its density
   bool hasStickyWalls = false;  // a boundary with stickiness > 0
   InterphaseDragLaw interphaseDrag = InterphaseDragLaw::none;  // simulation.interphaseDrag
   bool effectiveStress = false;  // simulation.effectiveStress is "terzaghi"
@@ -134,6 +135,7 @@ struct World {
   PorePressureScratch porePressure;
   ClusterScratch clusters;
   WallContacts wallContacts;  // rigid sand's wall friction, taken by its cluster
+  WallFrictionSolveScratch wallFrictionSolve;  // the joint plastic solve's wall contacts
   PorousScratch porous;
   AbsorptionScratch absorption;
   EmissionScratch emission;  // its spawns are appended at the step's end
