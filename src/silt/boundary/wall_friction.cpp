@@ -67,8 +67,8 @@ namespace {
 // The normal part of the wall's pressure acceleration on sand particle i,
 // at least 0 (the same sum as applyWallFriction's).
 Real wallFrictionNormalAcceleration(const ParticleStore& particles, const BoundaryParticles& boundary,
-                            const NeighbourLists& boundaryNeighbours, const CubicSplineKernel& kernel,
-                            const MaterialParams& mi, std::size_t i, const Vec3& normal) {
+                                    const NeighbourLists& boundaryNeighbours, const CubicSplineKernel& kernel,
+                                    const MaterialParams& mi, std::size_t i, const Vec3& normal) {
   const Vec3 xi = particles.position[i];
   const Real rho = particles.density[i], rho0 = particleRestDensity(mi, particles.mass[i]);
   const Real porePressure = particles.porePressure[i];
@@ -138,11 +138,9 @@ void wallFrictionIteration(const ParticleStore& particles, const BoundaryParticl
       scratch.normalChange[i] = stop;
     }
     v += change;
-    const Real capacity =
-        scratch.friction[i] *
-        (dt * wallFrictionNormalAcceleration(particles, boundary, boundaryNeighbours, kernel, materials[particles.material[i]],
-                                     i, normal) +
-         scratch.normalChange[i]);
+    const Real normalAcceleration = wallFrictionNormalAcceleration(particles, boundary, boundaryNeighbours, kernel,
+                                                                   materials[particles.material[i]], i, normal);
+    const Real capacity = scratch.friction[i] * (dt * normalAcceleration + scratch.normalChange[i]);
     const Vec3 tangential = v - v.dot(normal) * normal;
     Vec3 target = scratch.tangentialChange[i] - tangential;
     const Real size = target.norm();

@@ -297,7 +297,8 @@ bool DfsphSolver::densityCorrectionIteration(FluidSystem& s, Real dt, std::vecto
   // linear in the fluid's pressure; finishDensityCorrection extrapolates it anew).
   const std::size_t nb = s.boundary.size();
 #pragma omp parallel for schedule(static)
-  for (std::size_t b = 0; b < nb; ++b) s.boundary.pressure[b] = std::max(Real(0), s.boundary.pressure[b] + wallPressure_[b]);
+  for (std::size_t b = 0; b < nb; ++b)
+    s.boundary.pressure[b] = std::max(Real(0), s.boundary.pressure[b] + wallPressure_[b]);
   correctionVelocity_.assign(n, Vec3::Zero());
   addPressureVelocity(s, gradients_, increment_, wallPressure_, dt, correctionVelocity_);
 #pragma omp parallel for schedule(static)

@@ -65,7 +65,8 @@ const std::vector<KeySpec<SimulationSpec>>& simulationKeys() {
        "sand with `\"granularModel\": \"druckerPrager\"` and `dfsph`: `\"joint\"` iterates the stress solve "
        "together with a correction of the constant-density pressure and the walls' contact and Coulomb friction, so "
        "that the stress, the pressure and the floor's friction hold at once; `\"sequential\"` solves the pressure "
-       "first, then the wall friction and the stress, which lets static sand dilate at DFSPH's steps (docs/model.md, \"Sand that fails by stress\"). WCSPH's pressure is "
+       "first, then the wall friction and the stress, which lets static sand dilate at DFSPH's steps (docs/model.md, "
+       "\"Sand that fails by stress\"). WCSPH's pressure is "
        "explicit, so with it both are the sequential solve"},
       {"interphaseDrag", "–", &S::interphaseDrag, 0, 0, "", {"none", "darcyForchheimer", "bedShear"},
        "momentum exchange between free water and sand: `\"darcyForchheimer\"`, the Darcy drag μ_w/K with "
