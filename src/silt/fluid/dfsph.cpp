@@ -294,7 +294,8 @@ bool DfsphSolver::densityCorrectionIteration(FluidSystem& s, Real dt, std::vecto
   }
   extrapolateWallPressure(s, wallWeights_, increment_, wallPressure_);
   // The wall pressure that the wall friction reads follows (Adami's p_b is
-  // linear in the fluid's pressure; finishDensityCorrection extrapolates it anew).
+  // linear in the fluid's pressure up to its clamp at 0, which the sum keeps;
+  // finishDensityCorrection extrapolates it anew).
   const std::size_t nb = s.boundary.size();
 #pragma omp parallel for schedule(static)
   for (std::size_t b = 0; b < nb; ++b)
