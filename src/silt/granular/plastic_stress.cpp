@@ -170,14 +170,6 @@ void plasticStressVelocities(const ParticleStore& particles, const NeighbourList
                    particles.velocity.data(), scratch.velocity.data());
 }
 
-bool plasticStressIteration(ParticleStore& particles, const NeighbourLists& neighbours,
-                            const CubicSplineKernel& kernel, const std::vector<MaterialParams>& materials,
-                            const PlasticStressSettings& settings, Real dt, bool updateYield,
-                            PlasticStressScratch& scratch, PlasticStressReport& report) {
-  plasticStressVelocities(particles, neighbours, kernel, materials, dt, scratch);
-  return plasticStressUpdate(particles, neighbours, kernel, materials, settings, updateYield, scratch, report);
-}
-
 bool plasticStressUpdate(ParticleStore& particles, const NeighbourLists& neighbours, const CubicSplineKernel& kernel,
                          const std::vector<MaterialParams>& materials, const PlasticStressSettings& settings,
                          bool updateYield, PlasticStressScratch& scratch, PlasticStressReport& report) {
@@ -261,8 +253,10 @@ void solvePlasticStress(ParticleStore& particles, const NeighbourLists& neighbou
                         const std::vector<MaterialParams>& materials, const PlasticStressSettings& settings, Real dt,
                         PlasticStressScratch& scratch, PlasticStressReport& report) {
   beginPlasticStress(particles, neighbours, kernel, materials, settings, dt, scratch, report);
-  for (int iteration = 0; iteration < settings.maxIterations; ++iteration)
-    if (plasticStressIteration(particles, neighbours, kernel, materials, settings, dt, false, scratch, report)) break;
+  for (int iteration = 0; iteration < settings.maxIterations; ++iteration) {
+    plasticStressVelocities(particles, neighbours, kernel, materials, dt, scratch);
+    if (plasticStressUpdate(particles, neighbours, kernel, materials, settings, false, scratch, report)) break;
+  }
   finishPlasticStress(particles, neighbours, kernel, materials, dt, scratch, report);
 }
 

@@ -96,21 +96,17 @@ void solvePlasticStress(ParticleStore& particles, const NeighbourLists& neighbou
 // The solve in its parts, for a caller that interleaves its iterations with
 // another solve's (sim/stages.cpp: the joint solve with DFSPH's density
 // constraint). begin: the correction, the Jacobi diagonal, the yield stress
-// and the stress carried over. One iteration: the velocities (2) of the
-// current stress on top of particles.velocity, which the caller may change
-// between iterations, into scratch.velocity (every row), then (3) on them;
-// with updateYield the yield stress follows particles.pressure as it is now.
-// Returns whether the residual is under the tolerance. finish: the velocities
-// of the final stress into particles.velocity, and the static flags.
+// and the stress carried over. One iteration is two calls:
+// plasticStressVelocities, the velocities (2) of the current stress on top of
+// particles.velocity (which the caller may change between iterations) into
+// scratch.velocity, every row; then plasticStressUpdate, (3) on
+// scratch.velocity as it then is (the caller may change it in between too),
+// with updateYield the yield stress following particles.pressure as it is now;
+// it returns whether the residual is under the tolerance. finish: the
+// velocities of the final stress into particles.velocity, and the static flags.
 void beginPlasticStress(ParticleStore& particles, const NeighbourLists& neighbours, const CubicSplineKernel& kernel,
                         const std::vector<MaterialParams>& materials, const PlasticStressSettings& settings, Real dt,
                         PlasticStressScratch& scratch, PlasticStressReport& report);
-bool plasticStressIteration(ParticleStore& particles, const NeighbourLists& neighbours,
-                            const CubicSplineKernel& kernel, const std::vector<MaterialParams>& materials,
-                            const PlasticStressSettings& settings, Real dt, bool updateYield,
-                            PlasticStressScratch& scratch, PlasticStressReport& report);
-// The iteration's two halves: the velocities (2) into scratch.velocity, and
-// (3) on scratch.velocity as it then is (a caller may change it in between).
 void plasticStressVelocities(const ParticleStore& particles, const NeighbourLists& neighbours,
                              const CubicSplineKernel& kernel, const std::vector<MaterialParams>& materials, Real dt,
                              PlasticStressScratch& scratch);
