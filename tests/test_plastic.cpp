@@ -8,6 +8,7 @@
 
 #include "silt/granular/plastic_stress.h"
 #include "silt/io/checkpoint.h"
+#include "silt/io/frame_reader.h"
 #include "silt/sim/step.h"
 #include "test_support.h"
 
@@ -319,4 +320,50 @@ TEST(Validation, DruckerPragerBedUnderAWaterColumnIsPushedNotThrown) {
   }
   EXPECT_GT(waterFastest, 0.5);  // the column is falling
   EXPECT_LT(sandFastest, 0.1 * waterFastest);
+}
+
+// From the scene file through `silt run` to the frames a user opens: with
+// druckerPrager the PLY carries the stress the sand carries, six columns
+// granularStress_xx ... _zx. It is a deviator (trace 0 to float rounding), it
+// lies within the yield surface of the largest effective pressure in the
+// frame (dry sand, c = 0: sqrt(J2) <= sin(phi) p_max), and the static sand at
+// the column's foot carries some. An ld09 frame has no such columns.
+TEST(PlasticStress, RunWritesTheStressToTheFrames) {
+  const auto dir = test::freshDir("plastic_stress_frames");
+  const test::CommandResult r = test::runSilt(
+      "run " + test::sourcePath("scenes/sand_column.json") +
+      " --set 'materials.sand.granularModel=\"druckerPrager\"' --end 0.1 --threads 2 --no-preview -o " + dir.string());
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  const Frame f = readPlyFrame((dir / "particles_000003.ply").string());
+  const FrameAttribute* stress = nullptr;
+  for (const auto& a : f.attributes)
+    if (a.name == "granularStress") stress = &a;
+  ASSERT_NE(stress, nullptr);
+  ASSERT_EQ(stress->components, 6);
+  const std::vector<float> pressure = frameColumn(f, "pressure"), porePressure = frameColumn(f, "porePressure");
+  ASSERT_EQ(pressure.size(), f.count);
+  double largestPressure = 0;
+  for (std::size_t k = 0; k < f.count; ++k)
+    largestPressure = std::max(largestPressure, double(pressure[k]) - double(porePressure[k]));
+  const double sinPhi = std::sin(33.0 * kPi / 180);  // the scene's frictionAngle
+  double largestShear = 0;
+  for (std::size_t k = 0; k < f.count; ++k) {
+    const float* v = &stress->floats[6 * k];
+    Mat3 m;
+    m << v[0], v[3], v[5], v[3], v[1], v[4], v[5], v[4], v[2];
+    const double size = std::abs(v[0]) + std::abs(v[1]) + std::abs(v[2]);
+    EXPECT_LE(std::abs(double(m.trace())), 1e-5 * size + 1e-6) << "particle " << k;
+    largestShear = std::max(largestShear, double(rootJ2(m)));
+  }
+  RecordProperty("largestRootJ2", test::figure(largestShear));
+  RecordProperty("yieldAtLargestPressure", test::figure(sinPhi * largestPressure));
+  EXPECT_GT(largestShear, 0);
+  EXPECT_LE(largestShear, sinPhi * largestPressure * (1 + 1e-4));
+
+  const auto ld09 = test::freshDir("plastic_stress_frames_ld09");
+  const test::CommandResult q = test::runSilt("run " + test::sourcePath("scenes/sand_column.json") +
+                                              " --end 0.04 --threads 2 --no-preview -o " + ld09.string());
+  ASSERT_EQ(q.exitCode, 0) << q.output;
+  const Frame g = readPlyFrame((ld09 / "particles_000001.ply").string());
+  for (const auto& a : g.attributes) EXPECT_NE(a.name, "granularStress");
 }

@@ -215,3 +215,21 @@ def test_parse_overrides_reads_set_assignments_and_names_a_bad_one():
         silt.parse_overrides(["simulation.endTime"])
     with pytest.raises(ValueError, match="simulation.pressureSolver=dfsph: the value is not JSON"):
         silt.parse_overrides(["simulation.pressureSolver=dfsph"])
+
+
+def test_drucker_prager_sand_carries_its_stress_in_particles_and_frames(tmp_path):
+    scene = silt.load_scene(REPO / "scenes" / "sand_column.json",
+                            overrides={"materials.sand.granularModel": "druckerPrager"})
+    sim = silt.Simulation(scene, threads=1)
+    sim.advance_to(1 / 30)
+    stress = sim.particles["granularStress"]  # xx yy zz xy yz zx, Pa, tension positive
+    assert stress.shape == (sim.particle_count, 6) and stress.dtype == np.float32
+    # A deviator, and the sand at rest at the column's foot carries some.
+    np.testing.assert_allclose(stress[:, :3].sum(axis=1), 0, atol=1e-5 * np.abs(stress).max())
+    assert np.abs(stress).max() > 0
+    sim.write_frame(str(tmp_path))
+    frame = silt.read_frame(str(tmp_path / "particles_000001.ply"))
+    np.testing.assert_array_equal(frame["granularStress"], stress)
+    # ld09 sand carries no such stress, and its frames have no such columns.
+    plain = silt.Simulation(silt.load_scene(REPO / "scenes" / "sand_column.json"), threads=1)
+    assert "granularStress" not in plain.particles

@@ -55,6 +55,14 @@ Frame collectFrame(const World& world, int index) {
   f.attributes = {std::move(velocity), std::move(id),    std::move(material), std::move(density),
                   std::move(pressure), std::move(rigid), std::move(cluster), std::move(saturation),
                   std::move(storedWater), std::move(cohesion), std::move(porePressure)};
+  if (world.plasticSand) {
+    FrameAttribute stress{"granularStress", 6, FrameAttribute::Type::Float32, std::vector<float>(6 * n), {},
+                          std::vector<std::string>(std::begin(kStressComponents), std::end(kStressComponents))};
+    constexpr int kRow[6] = {0, 1, 2, 0, 1, 2}, kColumn[6] = {0, 1, 2, 1, 2, 0};
+    for (std::size_t k = 0; k < n; ++k)
+      for (int c = 0; c < 6; ++c) stress.floats[6 * k + c] = float(ps.granularStress[order[k]](kRow[c], kColumn[c]));
+    f.attributes.push_back(std::move(stress));
+  }
   return f;
 }
 
@@ -68,9 +76,10 @@ std::string encodePly(const Frame& f) {
     const bool isFloat = a.type == FrameAttribute::Type::Float32;
     for (int c = 0; c < a.components; ++c) {
       // velocity as vx vy vz, other vectors as name_0 name_1 ...
-      const std::string name = a.name == "velocity" ? std::string("v") + axes[c]
-                               : a.components == 1  ? a.name
-                                                    : a.name + "_" + std::to_string(c);
+      const std::string name = !a.componentNames.empty() ? a.name + "_" + a.componentNames[c]
+                               : a.name == "velocity"     ? std::string("v") + axes[c]
+                               : a.components == 1        ? a.name
+                                                          : a.name + "_" + std::to_string(c);
       vertex.columns.push_back(isFloat ? ply::column(name, ply::Type::Float32, a.floats.data(), c, a.components)
                                        : ply::column(name, ply::Type::Int32, a.ints.data(), c, a.components));
     }

@@ -16,6 +16,9 @@ struct FrameAttribute {
   Type type = Type::Float32;
   std::vector<float> floats;          // components values per particle
   std::vector<std::int32_t> ints;
+  // PLY column suffixes, one per component; empty: vx vy vz for velocity,
+  // name_0 name_1 ... for other vectors.
+  std::vector<std::string> componentNames;
 };
 
 struct Frame {
@@ -27,7 +30,12 @@ struct Frame {
 };
 
 // Gathers every written column from the world. New stages add their columns here.
+// With druckerPrager sand the frame also carries granularStress: the stress
+// the sand's stress solve carries (its deviator, Pa, tension positive; 0 for
+// water), six components in the order xx yy zz xy yz zx, which ParaView reads
+// as a symmetric tensor.
 Frame collectFrame(const World& world, int index);
+inline const char* const kStressComponents[6] = {"xx", "yy", "zz", "xy", "yz", "zx"};
 
 // Binary little-endian PLY point cloud: x y z vx vy vz id material density pressure ...
 std::string encodePly(const Frame& frame);
