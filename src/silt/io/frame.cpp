@@ -12,6 +12,12 @@
 
 namespace silt {
 
+std::vector<std::string> gatheredColumnNames(const std::string& attribute) {
+  for (const GatheredColumns& g : kGatheredColumns)
+    if (attribute == g.attribute) return std::vector<std::string>(g.columns, g.columns + g.components);
+  return {};
+}
+
 Frame collectFrame(const World& world, int index) {
   const ParticleStore& ps = world.particles;
   const std::size_t n = ps.size();
@@ -24,7 +30,8 @@ Frame collectFrame(const World& world, int index) {
   f.index = index;
   f.count = n;
   f.position.resize(3 * n);
-  FrameAttribute velocity{"velocity", 3, FrameAttribute::Type::Float32, std::vector<float>(3 * n), {}};
+  FrameAttribute velocity{"velocity", 3, FrameAttribute::Type::Float32, std::vector<float>(3 * n), {},
+                          gatheredColumnNames("velocity")};
   FrameAttribute id{"id", 1, FrameAttribute::Type::Int32, {}, std::vector<std::int32_t>(n)};
   FrameAttribute material{"material", 1, FrameAttribute::Type::Int32, {}, std::vector<std::int32_t>(n)};
   FrameAttribute density{"density", 1, FrameAttribute::Type::Float32, std::vector<float>(n), {}};
@@ -57,7 +64,7 @@ Frame collectFrame(const World& world, int index) {
                   std::move(storedWater), std::move(cohesion), std::move(porePressure)};
   if (world.plasticSand) {
     FrameAttribute stress{"granularStress", 6, FrameAttribute::Type::Float32, std::vector<float>(6 * n), {},
-                          std::vector<std::string>(std::begin(kStressComponents), std::end(kStressComponents))};
+                          gatheredColumnNames("granularStress")};
     constexpr int kRow[6] = {0, 1, 2, 0, 1, 2}, kColumn[6] = {0, 1, 2, 1, 2, 0};
     for (std::size_t k = 0; k < n; ++k)
       for (int c = 0; c < 6; ++c) stress.floats[6 * k + c] = float(ps.granularStress[order[k]](kRow[c], kColumn[c]));
@@ -75,11 +82,9 @@ std::string encodePly(const Frame& f) {
   for (const auto& a : f.attributes) {
     const bool isFloat = a.type == FrameAttribute::Type::Float32;
     for (int c = 0; c < a.components; ++c) {
-      // velocity as vx vy vz, other vectors as name_0 name_1 ...
-      const std::string name = !a.componentNames.empty() ? a.name + "_" + a.componentNames[c]
-                               : a.name == "velocity"     ? std::string("v") + axes[c]
-                               : a.components == 1        ? a.name
-                                                          : a.name + "_" + std::to_string(c);
+      const std::string name = !a.columnNames.empty() ? a.columnNames[c]
+                               : a.components == 1    ? a.name
+                                                      : a.name + "_" + std::to_string(c);
       vertex.columns.push_back(isFloat ? ply::column(name, ply::Type::Float32, a.floats.data(), c, a.components)
                                        : ply::column(name, ply::Type::Int32, a.ints.data(), c, a.components));
     }

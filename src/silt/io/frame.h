@@ -16,10 +16,26 @@ struct FrameAttribute {
   Type type = Type::Float32;
   std::vector<float> floats;          // components values per particle
   std::vector<std::int32_t> ints;
-  // PLY column suffixes, one per component; empty: vx vy vz for velocity,
-  // name_0 name_1 ... for other vectors.
-  std::vector<std::string> componentNames;
+  // The PLY column of each component (kGatheredColumns); empty: the name
+  // for a scalar, name_0 name_1 ... for a vector.
+  std::vector<std::string> columnNames;
 };
+
+// The attributes whose components a PLY frame stores as named columns, which
+// the frame reader gathers back into one attribute.
+struct GatheredColumns {
+  const char* attribute;
+  int components;
+  const char* columns[6];
+};
+inline constexpr GatheredColumns kGatheredColumns[] = {
+    {"velocity", 3, {"vx", "vy", "vz"}},
+    {"granularStress", 6,
+     {"granularStress_xx", "granularStress_yy", "granularStress_zz", "granularStress_xy", "granularStress_yz",
+      "granularStress_zx"}},
+};
+// Those columns of one attribute, for FrameAttribute::columnNames.
+std::vector<std::string> gatheredColumnNames(const std::string& attribute);
 
 struct Frame {
   double time = 0;
@@ -35,7 +51,6 @@ struct Frame {
 // water), six components in the order xx yy zz xy yz zx, which ParaView reads
 // as a symmetric tensor.
 Frame collectFrame(const World& world, int index);
-inline const char* const kStressComponents[6] = {"xx", "yy", "zz", "xy", "yz", "zx"};
 
 // Binary little-endian PLY point cloud: x y z vx vy vz id material density pressure ...
 std::string encodePly(const Frame& frame);

@@ -11,13 +11,16 @@
 
 namespace silt {
 namespace {
-// granularStress_xx ... granularStress_zx -> 0 ... 5; -1 for any other name.
-int stressComponentOf(const std::string& name) {
-  const std::string prefix = "granularStress_";
-  if (name.rfind(prefix, 0) != 0) return -1;
-  for (int c = 0; c < 6; ++c)
-    if (name.compare(prefix.size(), std::string::npos, kStressComponents[c]) == 0) return c;
-  return -1;
+// The gathered attribute (frame.h) a PLY column belongs to, and its component
+// there; nullptr for a column of its own.
+const GatheredColumns* gatheredAttributeOf(const std::string& column, int& component) {
+  for (const GatheredColumns& g : kGatheredColumns)
+    for (int c = 0; c < g.components; ++c)
+      if (column == g.columns[c]) {
+        component = c;
+        return &g;
+      }
+  return nullptr;
 }
 }  // namespace
 
@@ -56,28 +59,22 @@ Frame decodePly(const std::string& bytes, const std::string& path) {
   f.position.resize(3 * f.count);
   for (int a = 0; a < 3; ++a)
     for (std::size_t k = 0; k < f.count; ++k) f.position[3 * k + a] = float(properties[a].values[k]);
-  // Columns: velocity gathers vx vy vz, granularStress its six components;
+  // Columns: velocity gathers vx vy vz, granularStress its six (kGatheredColumns);
   // every other property is its own column.
   for (std::size_t p = 3; p < properties.size(); ++p) {
     const std::string& name = properties[p].name;
     const std::vector<double>& values = properties[p].values;
-    if (name == "vx" || name == "vy" || name == "vz") {
-      auto it = std::find_if(f.attributes.begin(), f.attributes.end(), [](const auto& a) { return a.name == "velocity"; });
-      if (it == f.attributes.end()) {
-        f.attributes.push_back({"velocity", 3, FrameAttribute::Type::Float32, std::vector<float>(3 * f.count), {}});
-        it = f.attributes.end() - 1;
-      }
-      const int component = name[1] - 'x';
-      for (std::size_t k = 0; k < f.count; ++k) it->floats[3 * k + component] = float(values[k]);
-    } else if (const int component = stressComponentOf(name); component >= 0) {
+    int component = 0;
+    if (const GatheredColumns* gathered = gatheredAttributeOf(name, component)) {
       auto it = std::find_if(f.attributes.begin(), f.attributes.end(),
-                             [](const auto& a) { return a.name == "granularStress"; });
+                             [&](const auto& a) { return a.name == gathered->attribute; });
       if (it == f.attributes.end()) {
-        f.attributes.push_back({"granularStress", 6, FrameAttribute::Type::Float32, std::vector<float>(6 * f.count), {},
-                                std::vector<std::string>(std::begin(kStressComponents), std::end(kStressComponents))});
+        f.attributes.push_back({gathered->attribute, gathered->components, FrameAttribute::Type::Float32,
+                                std::vector<float>(std::size_t(gathered->components) * f.count), {},
+                                gatheredColumnNames(gathered->attribute)});
         it = f.attributes.end() - 1;
       }
-      for (std::size_t k = 0; k < f.count; ++k) it->floats[6 * k + component] = float(values[k]);
+      for (std::size_t k = 0; k < f.count; ++k) it->floats[gathered->components * k + component] = float(values[k]);
     } else if (properties[p].type == ply::Type::Float32) {
       f.attributes.push_back({name, 1, FrameAttribute::Type::Float32, std::vector<float>(values.begin(), values.end()), {}});
     } else {
