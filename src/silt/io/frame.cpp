@@ -30,8 +30,7 @@ Frame collectFrame(const World& world, int index) {
   f.index = index;
   f.count = n;
   f.position.resize(3 * n);
-  FrameAttribute velocity{"velocity", 3, FrameAttribute::Type::Float32, std::vector<float>(3 * n), {},
-                          gatheredColumnNames("velocity")};
+  FrameAttribute velocity{"velocity", 3, FrameAttribute::Type::Float32, std::vector<float>(3 * n), {}};
   FrameAttribute id{"id", 1, FrameAttribute::Type::Int32, {}, std::vector<std::int32_t>(n)};
   FrameAttribute material{"material", 1, FrameAttribute::Type::Int32, {}, std::vector<std::int32_t>(n)};
   FrameAttribute density{"density", 1, FrameAttribute::Type::Float32, std::vector<float>(n), {}};
@@ -63,8 +62,7 @@ Frame collectFrame(const World& world, int index) {
                   std::move(pressure), std::move(rigid), std::move(cluster), std::move(saturation),
                   std::move(storedWater), std::move(cohesion), std::move(porePressure)};
   if (world.plasticSand) {
-    FrameAttribute stress{"granularStress", 6, FrameAttribute::Type::Float32, std::vector<float>(6 * n), {},
-                          gatheredColumnNames("granularStress")};
+    FrameAttribute stress{"granularStress", 6, FrameAttribute::Type::Float32, std::vector<float>(6 * n), {}};
     constexpr int kRow[6] = {0, 1, 2, 0, 1, 2}, kColumn[6] = {0, 1, 2, 1, 2, 0};
     for (std::size_t k = 0; k < n; ++k)
       for (int c = 0; c < 6; ++c) stress.floats[6 * k + c] = float(ps.granularStress[order[k]](kRow[c], kColumn[c]));
@@ -81,10 +79,11 @@ std::string encodePly(const Frame& f) {
   for (int c = 0; c < 3; ++c) vertex.columns.push_back(ply::column(axes[c], ply::Type::Float32, f.position.data(), c, 3));
   for (const auto& a : f.attributes) {
     const bool isFloat = a.type == FrameAttribute::Type::Float32;
+    const std::vector<std::string> columns = gatheredColumnNames(a.name);
     for (int c = 0; c < a.components; ++c) {
-      const std::string name = !a.columnNames.empty() ? a.columnNames[c]
-                               : a.components == 1    ? a.name
-                                                      : a.name + "_" + std::to_string(c);
+      const std::string name = !columns.empty() ? columns[c]
+                               : a.components == 1 ? a.name
+                                                   : a.name + "_" + std::to_string(c);
       vertex.columns.push_back(isFloat ? ply::column(name, ply::Type::Float32, a.floats.data(), c, a.components)
                                        : ply::column(name, ply::Type::Int32, a.ints.data(), c, a.components));
     }

@@ -16,13 +16,11 @@ struct FrameAttribute {
   Type type = Type::Float32;
   std::vector<float> floats;          // components values per particle
   std::vector<std::int32_t> ints;
-  // The PLY column of each component (kGatheredColumns); empty: the name
-  // for a scalar, name_0 name_1 ... for a vector.
-  std::vector<std::string> columnNames;
 };
 
 // The attributes whose components a PLY frame stores as named columns, which
-// the frame reader gathers back into one attribute.
+// the frame reader gathers back into one attribute. Any other vector is
+// written as name_0 name_1 ..., a scalar as its name.
 struct GatheredColumns {
   const char* attribute;
   int components;
@@ -34,7 +32,7 @@ inline constexpr GatheredColumns kGatheredColumns[] = {
      {"granularStress_xx", "granularStress_yy", "granularStress_zz", "granularStress_xy", "granularStress_yz",
       "granularStress_zx"}},
 };
-// Those columns of one attribute, for FrameAttribute::columnNames.
+// Those columns of one attribute; empty for an attribute not in the table.
 std::vector<std::string> gatheredColumnNames(const std::string& attribute);
 
 struct Frame {

@@ -70,8 +70,7 @@ Frame decodePly(const std::string& bytes, const std::string& path) {
                              [&](const auto& a) { return a.name == gathered->attribute; });
       if (it == f.attributes.end()) {
         f.attributes.push_back({gathered->attribute, gathered->components, FrameAttribute::Type::Float32,
-                                std::vector<float>(std::size_t(gathered->components) * f.count), {},
-                                gatheredColumnNames(gathered->attribute)});
+                                std::vector<float>(std::size_t(gathered->components) * f.count), {}});
         it = f.attributes.end() - 1;
       }
       for (std::size_t k = 0; k < f.count; ++k) it->floats[gathered->components * k + component] = float(values[k]);
