@@ -100,9 +100,10 @@ TEST(Dfsph, RestartIsExact) {
 // pressure's expansion), loses nothing, takes fewer density iterations, and
 // gives the same bits with 1 and 2 threads.
 TEST(Dfsph, ChebyshevHoldsTheDensityInFewerIterations) {
-  std::vector<std::string> chebyshev = kDamBreak;
+  std::vector<std::string> chebyshev = kDamBreak, none = kDamBreak;
   chebyshev.push_back("simulation.pressureAcceleration=chebyshev");
-  World plain = test::loadWorld("scenes/dam_break.json", kDamBreak);
+  none.push_back("simulation.pressureAcceleration=none");  // named, so that SILT_TEST_SET does not change it
+  World plain = test::loadWorld("scenes/dam_break.json", none);
   World fast = test::loadWorld("scenes/dam_break.json", chebyshev);
   const std::size_t n = fast.particles.size();
   expectHoldsItsDensityFor0p3s(fast);
