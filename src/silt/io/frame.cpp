@@ -63,9 +63,10 @@ Frame collectFrame(const World& world, int index) {
                   std::move(storedWater), std::move(cohesion), std::move(porePressure)};
   if (world.plasticSand) {
     FrameAttribute stress{"granularStress", 6, FrameAttribute::Type::Float32, std::vector<float>(6 * n), {}};
-    constexpr int kRow[6] = {0, 1, 2, 0, 1, 2}, kColumn[6] = {0, 1, 2, 1, 2, 0};
     for (std::size_t k = 0; k < n; ++k)
-      for (int c = 0; c < 6; ++c) stress.floats[6 * k + c] = float(ps.granularStress[order[k]](kRow[c], kColumn[c]));
+      for (int c = 0; c < 6; ++c)
+        stress.floats[6 * k + c] =
+            float(ps.granularStress[order[k]](kSymmetricTensorRow[c], kSymmetricTensorColumn[c]));
     f.attributes.push_back(std::move(stress));
   }
   return f;

@@ -32,6 +32,10 @@ inline constexpr GatheredColumns kGatheredColumns[] = {
      {"granularStress_xx", "granularStress_yy", "granularStress_zz", "granularStress_xy", "granularStress_yz",
       "granularStress_zx"}},
 };
+// The (row, column) of the stress tensor that each granularStress column
+// above holds, in the table's order: xx yy zz xy yz zx.
+inline constexpr int kSymmetricTensorRow[6] = {0, 1, 2, 0, 1, 2};
+inline constexpr int kSymmetricTensorColumn[6] = {0, 1, 2, 1, 2, 0};
 // Those columns of one attribute; empty for an attribute not in the table.
 std::vector<std::string> gatheredColumnNames(const std::string& attribute);
 
