@@ -86,8 +86,10 @@ TEST(Validation, PorePressureUnderWaterIsTheWaterColumns) {
 }
 
 // Saturated sand is weaker than dry sand under the same load: a saturated
-// column in air, whose pore water carries rho_w / rho_sat of its overburden
-// and none of its friction, ends lower than the same column dry.
+// column in air, whose pore water carries a part of its load and none of its
+// friction, ends lower than the same column dry. (The column drains through
+// its free faces, where p_w = 0, so p_w is 0.11-0.19 of rho_w g d there and
+// lowers p' by about a sixth; docs/validation.md, "With DFSPH".)
 TEST(Validation, SaturatedColumnSlumpsLowerThanTheDryOne) {
   auto finalTop = [](std::vector<std::string> overrides) {
     overrides.push_back("materials.sand.granularModel=\"druckerPrager\"");
@@ -100,8 +102,7 @@ TEST(Validation, SaturatedColumnSlumpsLowerThanTheDryOne) {
   const double saturated = finalTop({"bodies.0.saturation=1", "simulation.effectiveStress=\"terzaghi\""});
   RecordProperty("dry", test::figure(dry));
   RecordProperty("saturated", test::figure(saturated));
-  // The top of one run moves by 1-3 % with rounding (docs/model.md); the
-  // pore pressure halves the friction's normal stress.
+  // The top of one run moves by 1-3 % with rounding (docs/model.md).
   EXPECT_LT(saturated, 0.9 * dry);
 }
 
