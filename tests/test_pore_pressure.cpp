@@ -93,6 +93,10 @@ TEST(Validation, PorePressureUnderWaterIsTheWaterColumns) {
 TEST(Validation, SaturatedColumnSlumpsLowerThanTheDryOne) {
   auto finalTop = [](std::vector<std::string> overrides) {
     overrides.push_back("materials.sand.granularModel=\"druckerPrager\"");
+    // No mud viscosity in either run: saturated sand is mud (S = 1), and its
+    // viscosity would slow the saturated column for a reason other than the
+    // pore pressure this test is about.
+    overrides.push_back("materials.sand.mudViscosity=0");
     World w = test::loadWorld("scenes/sand_column.json", overrides);
     const double first = test::columnTop(w);
     advanceTo(w, 0.6);
