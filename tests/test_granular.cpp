@@ -162,9 +162,12 @@ double depositFront(const World& w, Distance distance, HalfLayer halfLayer) {
   return double(k) * dx;
 }
 
-// A planar slice channelWidth across holds channelWidth/dx grains per monolayer bin.
+// A planar slice channelWidth across holds channelWidth/dx grains per monolayer
+// bin, a whole number (rounded: the spacing is a float, and 0.06 / 0.005f is
+// 12.0000003, which asked a bin of a 12-row slice for 7 grains, not 6, where
+// tools/column_collapse.py asks for 6).
 double planarDepositFront(const World& w, double channelWidth) {
-  const double halfLayer = 0.5 * channelWidth / w.params.spacing;
+  const double halfLayer = 0.5 * std::round(channelWidth / w.params.spacing);
   return depositFront(
       w, [](const Vec3& x) { return double(x[0]); }, [&](std::size_t) { return halfLayer; });
 }
@@ -319,6 +322,43 @@ TEST(Validation, PlanarCollapseIsIndependentOfTheStep) {
   for (const Result* r : {&halfStep, &frames}) {
     EXPECT_NEAR(r->meanEdge / scene.meanEdge, 1, 0.03) << "runout " << r->meanEdge << " against " << scene.meanEdge;
     EXPECT_NEAR(r->top / scene.top, 1, 0.03) << "top " << r->top << " against " << scene.top;
+  }
+}
+
+// The law's low branch at a = 0.5 (Lube et al. 2005: (L - L0)/L0 = 1.2 a, and
+// the top undisturbed, H_inf = H0, below a = 1.15), within 15 % and 20 %, with
+// both models. The column is L0 = 20 cm long and H0 = 10 cm high, 20 particles
+// across its height: the scene's 5 cm column at a = 0.5 is five particles
+// high, and its front slides off as a few grains (runout 0.20-0.40,
+// docs/model.md, "The a = 0.5 column and its resolution"). The slice is 6 cm
+// across (12 rows of grains), its side faces slip: in the scene's 3 cm slice
+// (six rows) the front's last grains are chaotic. Advanced frame by frame at
+// the scene's 30 fps, as `silt run` cuts the steps, and read at rest (at most
+// 1 s; the piles stop by about 0.5 s). Advanced in 0.05 s chunks instead, both
+// fronts end one 5 mm bin shorter (docs/validation.md).
+TEST(Validation, LowPlanarColumnRunoutFollowsLube2005) {
+  const double L0 = 0.2, H0 = 0.1, width = 0.06, a = H0 / L0;
+  // At rest: the kinetic energy under 1.2e-4 J, 1e-3 of the potential energy
+  // the front's slump releases (its wedge, ~ m g H0 / 16 with m = 1.92 kg:
+  // 0.12 J); the runs stop at a tenth of that.
+  const double restKinetic = 1.2e-5;
+  for (const char* model : {"ld09", "druckerPrager"}) {
+    World w = test::loadWorld("scenes/sand_column.json",
+                              {std::string("materials.sand.granularModel=\"") + model + "\"",
+                               "bodies.0.box.max=[0.2,0.1,0.06]", "boundaries.0.box.max=[0.4,0.18,0.06]",
+                               "domain.max=[0.42,0.2,0.08]"});
+    const double first = test::columnTop(w, 0.5 * L0);
+    advanceUntilAtRest(w, 1.0, restKinetic, 1.0 / w.scene.output.fps);
+    const double runout = (planarDepositFront(w, width) - L0) / L0;
+    const double top = test::columnTop(w, 0.5 * L0) / first;
+    RecordProperty(std::string("runout_") + model, test::figure(runout));
+    RecordProperty(std::string("meanEdge_") + model, test::figure((planarMeanEdge(w, width) - L0) / L0));
+    RecordProperty(std::string("top_") + model, test::figure(top));
+    RecordProperty(std::string("atRest_") + model, test::figure(w.time));
+    EXPECT_NEAR(runout, 1.2 * a, 0.15 * 1.2 * a) << model;
+    EXPECT_NEAR(top, 1.0, 0.2) << model;
+    EXPECT_LT(kineticEnergy(w), 10 * restKinetic) << model;
+    EXPECT_EQ(w.ledger.removedCount[0], 0u) << model;
   }
 }
 
