@@ -332,9 +332,12 @@ TEST(PlasticStress, RunWritesTheStressToTheFrames) {
   const auto dir = test::freshDir("plastic_stress_frames");
   const test::CommandResult r = test::runSilt(
       "run " + test::sourcePath("scenes/sand_column.json") +
-      " --set 'materials.sand.granularModel=\"druckerPrager\"' --end 0.1 --threads 2 --no-preview -o " + dir.string());
+      " --set 'materials.sand.granularModel=\"druckerPrager\"' --end 0.04 --threads 2 --no-preview -o " + dir.string());
   ASSERT_EQ(r.exitCode, 0) << r.output;
-  const Frame f = readPlyFrame((dir / "particles_000003.ply").string());
+  // The first frame after the start (1/30 s): the column is collapsing, and
+  // most of its sand (1,174 of 1,200 grains) flows on the yield surface.
+  // (0.04 s, not longer: under the sanitizers this run took 334 s for 0.1 s.)
+  const Frame f = readPlyFrame((dir / "particles_000001.ply").string());
   const FrameAttribute* stress = nullptr;
   for (const auto& a : f.attributes)
     if (a.name == "granularStress") stress = &a;
