@@ -209,8 +209,8 @@ void advanceUntilAtRest(World& w, double endTime, double restKinetic, double chu
 // against Lube et al. 2005, 1.9 a^(2/3) above the regime change at a = 2.3
 // (a = 4), within 15 % (the spread of the experiments over materials and of
 // continuum models, validation.md sec. 2). The law's other branch, 1.2 a
-// below it, is gated at a = 2 by PlanarCollapseIsIndependentOfTheStep, in a
-// wider slice. The pile comes to rest; the same column of water does not.
+// below it, is gated at a = 2 by PlanarCollapseIsIndependentOfTheStep and at
+// a = 0.5 by LowPlanarColumnRunoutFollowsLube2005, in wider slices. The pile comes to rest; the same column of water does not.
 TEST(Validation, DrySandColumnRunoutFollowsLube2005) {
   const double L0 = 0.05, width = 0.03;
   struct Result {
