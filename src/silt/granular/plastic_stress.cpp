@@ -71,8 +71,9 @@ Real yieldStressOf(const ParticleStore& particles, std::size_t i, Real pressureS
 // sum_i V_i s_i : D_i of the corrected D (antisymmetric per pair, so it
 // conserves momentum; with L = I it is the usual symmetric form). Rows that
 // are not sand get base_i. out may be base: row i reads only its own base_i.
-void stressVelocities(const SolveView& view, const NeighbourLists& neighbours, const CubicSplineKernel& kernel,
-                      const std::vector<Mat3>& stressTerm, Real dt, const Vec3* base, Vec3* out) {
+// The pairs are the step's sand pairs (i's own slot adds a zero).
+void stressVelocities(const SolveView& view, const SandPairCache& pairs, const std::vector<Mat3>& stressTerm, Real dt,
+                      const Vec3* base, Vec3* out) {
 #pragma omp parallel for schedule(dynamic, 256)
   for (std::size_t i = 0; i < view.n; ++i) {
     if (!view.isSand(i)) {
@@ -81,14 +82,44 @@ void stressVelocities(const SolveView& view, const NeighbourLists& neighbours, c
     }
     Vec3 change = Vec3::Zero();
     const Mat3& termI = stressTerm[i];
-    for (std::uint32_t k = neighbours.begin(i); k < neighbours.end(i); ++k) {
-      const std::uint32_t j = neighbours.index[k];
-      if (j == i || !view.isSand(j)) continue;
-      const Vec3 xij = view.x[i] - view.x[j];
-      change += (view.m[j] / view.rho[j]) * (termI + stressTerm[j]) * kernel.gradient(xij, xij.norm());
+    for (std::uint32_t k = pairs.offset[i]; k < pairs.offset[i + 1]; ++k) {
+      const std::uint32_t j = pairs.index[k];
+      change += pairs.volume[j] * (termI + stressTerm[j]) * pairs.gradient[k];
     }
     out[i] = base[i] + (dt / view.rho[i]) * change;
   }
+}
+
+// The plain velocity gradient sum_j V_j (u_j - u_i) (x) grad W_ij over the
+// step's sand pairs (granular/velocity_gradient.h's, term by term).
+Mat3 cachedVelocityGradient(const SandPairCache& pairs, std::size_t i, const Vec3* velocity) {
+  Mat3 gradient = Mat3::Zero();
+  const Vec3& ui = velocity[i];
+  for (std::uint32_t k = pairs.offset[i]; k < pairs.offset[i + 1]; ++k) {
+    const std::uint32_t j = pairs.index[k];
+    gradient += pairs.volume[j] * (velocity[j] - ui) * pairs.gradient[k].transpose();
+  }
+  return gradient;
+}
+
+// Counts each sand particle's sand neighbours (itself included) into
+// pairs.offset and sizes the slots; the volumes too.
+void sizeSandPairs(const SolveView& view, const NeighbourLists& neighbours, SandPairCache& pairs) {
+  const std::size_t n = view.n;
+  pairs.offset.assign(n + 1, 0);
+  pairs.volume.resize(n);
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
+    pairs.volume[i] = view.m[i] / view.rho[i];
+    if (!view.isSand(i)) continue;
+    std::uint32_t count = 0;
+    for (std::uint32_t k = neighbours.begin(i); k < neighbours.end(i); ++k) count += view.isSand(neighbours.index[k]);
+    pairs.offset[i + 1] = count;
+  }
+  for (std::size_t i = 0; i < n; ++i) pairs.offset[i + 1] += pairs.offset[i];
+  pairs.index.resize(pairs.offset[n]);
+  pairs.gradient.resize(pairs.offset[n]);
+  pairs.kernel.resize(pairs.offset[n]);
 }
 }  // namespace
 
@@ -115,6 +146,8 @@ void beginPlasticStress(ParticleStore& particles, const NeighbourLists& neighbou
   const MaterialIndex* mat = particles.material.data();
   Mat3* stress = particles.granularStress.data();
   auto isSand = [&](std::size_t i) { return materials[mat[i]].isSand; };
+  SandPairCache& pairs = scratch.pairs;
+  sizeSandPairs(viewOf(particles, materials), neighbours, pairs);
 
   // Setup: correction, Jacobi diagonal, yield stress, and the stress carried
   // over, rotated with the sand and brought back within the yield surface.
@@ -134,10 +167,16 @@ void beginPlasticStress(ParticleStore& particles, const NeighbourLists& neighbou
     }
     Mat3 moment = Mat3::Zero(), stiffness = Mat3::Zero();
     Real pressureSum = 0, weightSum = 0;
+    std::uint32_t slot = pairs.offset[i];
     const Mat3 rawGradient = sandVelocityGradient(
         i, v, x, m, rho, neighbours, kernel, isSand,
         [&](std::uint32_t j, const Vec3& xij, Real r, Real volume, const Vec3& gradW) {
-          const Real weight = volume * kernel.value(r);
+          const Real w = kernel.value(r);
+          pairs.index[slot] = j;
+          pairs.gradient[slot] = gradW;
+          pairs.kernel[slot] = w;
+          ++slot;
+          const Real weight = volume * w;
           pressureSum += weight * (particles.pressure[j] - particles.porePressure[j]);  // Terzaghi: p' = p - p_w
           weightSum += weight;
           moment -= volume * xij * gradW.transpose();  // sum V_j (x_j - x_i) grad W^T, ~ I inside the sand
@@ -163,21 +202,18 @@ void beginPlasticStress(ParticleStore& particles, const NeighbourLists& neighbou
   }
 }
 
-void plasticStressVelocities(const ParticleStore& particles, const NeighbourLists& neighbours,
-                             const CubicSplineKernel& kernel, const std::vector<MaterialParams>& materials, Real dt,
+void plasticStressVelocities(const ParticleStore& particles, const std::vector<MaterialParams>& materials, Real dt,
                              PlasticStressScratch& scratch) {
-  stressVelocities(viewOf(particles, materials), neighbours, kernel, scratch.stressTerm, dt,
-                   particles.velocity.data(), scratch.velocity.data());
+  stressVelocities(viewOf(particles, materials), scratch.pairs, scratch.stressTerm, dt, particles.velocity.data(),
+                   scratch.velocity.data());
 }
 
-bool plasticStressUpdate(ParticleStore& particles, const NeighbourLists& neighbours, const CubicSplineKernel& kernel,
-                         const std::vector<MaterialParams>& materials, const PlasticStressSettings& settings,
-                         bool updateYield, PlasticStressScratch& scratch, PlasticStressReport& report) {
+bool plasticStressUpdate(ParticleStore& particles, const std::vector<MaterialParams>& materials,
+                         const PlasticStressSettings& settings, bool updateYield, PlasticStressScratch& scratch,
+                         PlasticStressReport& report) {
   const SolveView view = viewOf(particles, materials);
   const std::size_t n = view.n;
-  const Vec3* x = view.x;
-  const Real* m = view.m;
-  const Real* rho = view.rho;
+  const SandPairCache& pairs = scratch.pairs;
   Mat3* stress = particles.granularStress.data();
   auto isSand = [&](std::size_t i) { return view.isSand(i); };
   // (3) at y_k. The residual is the shear rate that y_k leaves in the sand
@@ -186,18 +222,16 @@ bool plasticStressUpdate(ParticleStore& particles, const NeighbourLists& neighbo
   for (std::size_t i = 0; i < n; ++i) {
     scratch.residual[i] = 0;
     if (!isSand(i) || scratch.jacobiScale[i] == 0) continue;
-    Mat3 rawGradient;
+    const Mat3 rawGradient = cachedVelocityGradient(pairs, i, scratch.velocity.data());
     if (updateYield) {
       Real pressureSum = 0, weightSum = 0;
-      rawGradient = sandVelocityGradient(i, scratch.velocity.data(), x, m, rho, neighbours, kernel, isSand,
-                                         [&](std::uint32_t j, const Vec3&, Real r, Real volume, const Vec3&) {
-                                           const Real weight = volume * kernel.value(r);
-                                           pressureSum += weight * (particles.pressure[j] - particles.porePressure[j]);
-                                           weightSum += weight;
-                                         });
+      for (std::uint32_t k = pairs.offset[i]; k < pairs.offset[i + 1]; ++k) {
+        const std::uint32_t j = pairs.index[k];
+        const Real weight = pairs.volume[j] * pairs.kernel[k];
+        pressureSum += weight * (particles.pressure[j] - particles.porePressure[j]);
+        weightSum += weight;
+      }
       scratch.yieldStress[i] = yieldStressOf(particles, i, pressureSum, weightSum);
-    } else {
-      rawGradient = sandVelocityGradient(i, scratch.velocity.data(), x, m, rho, neighbours, kernel, isSand);
     }
     const Mat3 velocityGradient = rawGradient * scratch.gradientCorrection[i];
     const Mat3 shearRate = deviatoric(Real(0.5) * (velocityGradient + velocityGradient.transpose()));
@@ -230,9 +264,8 @@ bool plasticStressUpdate(ParticleStore& particles, const NeighbourLists& neighbo
   return converged;
 }
 
-void finishPlasticStress(ParticleStore& particles, const NeighbourLists& neighbours, const CubicSplineKernel& kernel,
-                         const std::vector<MaterialParams>& materials, Real dt, PlasticStressScratch& scratch,
-                         PlasticStressReport& report) {
+void finishPlasticStress(ParticleStore& particles, const std::vector<MaterialParams>& materials, Real dt,
+                         PlasticStressScratch& scratch, PlasticStressReport& report) {
   const SolveView view = viewOf(particles, materials);
   const std::size_t n = view.n;
   const Mat3* stress = particles.granularStress.data();
@@ -242,8 +275,7 @@ void finishPlasticStress(ParticleStore& particles, const NeighbourLists& neighbo
     scratch.stressTerm[i] = stress[i] * scratch.gradientCorrection[i];
     particles.rigid[i] = view.isSand(i) && !scratch.atYield[i] ? 1 : 0;
   }
-  stressVelocities(view, neighbours, kernel, scratch.stressTerm, dt, particles.velocity.data(),
-                   particles.velocity.data());
+  stressVelocities(view, scratch.pairs, scratch.stressTerm, dt, particles.velocity.data(), particles.velocity.data());
   const double yielding =
       orderedSum(n, scratch.partialSums, [&](std::size_t i) { return scratch.atYield[i] ? 1.0 : 0.0; });
   report.yielding = std::size_t(yielding);
@@ -254,10 +286,10 @@ void solvePlasticStress(ParticleStore& particles, const NeighbourLists& neighbou
                         PlasticStressScratch& scratch, PlasticStressReport& report) {
   beginPlasticStress(particles, neighbours, kernel, materials, settings, dt, scratch, report);
   for (int iteration = 0; iteration < settings.maxIterations; ++iteration) {
-    plasticStressVelocities(particles, neighbours, kernel, materials, dt, scratch);
-    if (plasticStressUpdate(particles, neighbours, kernel, materials, settings, false, scratch, report)) break;
+    plasticStressVelocities(particles, materials, dt, scratch);
+    if (plasticStressUpdate(particles, materials, settings, false, scratch, report)) break;
   }
-  finishPlasticStress(particles, neighbours, kernel, materials, dt, scratch, report);
+  finishPlasticStress(particles, materials, dt, scratch, report);
 }
 
 }  // namespace silt

@@ -57,7 +57,22 @@ struct PlasticStressReport {
   std::size_t yielding = 0;  // sand particles on the yield surface after the solve
 };
 
+// The sand pairs of one step, gathered once by beginPlasticStress and read by
+// every iteration: positions and densities do not change within the solve,
+// so neither do the kernel, its gradient or the volumes. For sand particle
+// i, slots offset[i] .. offset[i+1] hold its sand neighbours j in the
+// neighbour lists' order, i itself included with a zero gradient (so that
+// every sum runs over the same terms in the same order as over the lists).
+struct SandPairCache {
+  std::vector<std::uint32_t> offset;  // n + 1; a particle that is not sand has no slot
+  std::vector<std::uint32_t> index;   // j
+  std::vector<Vec3> gradient;         // grad_i W_ij, 0 for j = i
+  std::vector<Real> kernel;           // W_ij
+  std::vector<Real> volume;           // per particle: V_j = m_j / rho_j
+};
+
 struct PlasticStressScratch {
+  SandPairCache pairs;
   std::vector<Mat3> gradientCorrection;  // L_i = (sum_j V_j (x_j - x_i) grad W_ij^T)^-1, or I
   std::vector<Real> jacobiScale;          // omega rho_i / (dt kappa_i), 0 where i has no sand neighbour
   std::vector<Real> yieldStress;          // right side of (1), Pa
@@ -96,7 +111,8 @@ void solvePlasticStress(ParticleStore& particles, const NeighbourLists& neighbou
 // The solve in its parts, for a caller that interleaves its iterations with
 // another solve's (sim/stages.cpp: the joint solve with DFSPH's density
 // constraint). begin: the correction, the Jacobi diagonal, the yield stress
-// and the stress carried over. One iteration is two calls:
+// and the stress carried over, and the step's sand pairs (scratch.pairs),
+// which the other parts read. One iteration is two calls:
 // plasticStressVelocities, the velocities (2) of the current stress on top of
 // particles.velocity (which the caller may change between iterations) into
 // scratch.velocity, every row; then plasticStressUpdate, (3) on
@@ -107,14 +123,12 @@ void solvePlasticStress(ParticleStore& particles, const NeighbourLists& neighbou
 void beginPlasticStress(ParticleStore& particles, const NeighbourLists& neighbours, const CubicSplineKernel& kernel,
                         const std::vector<MaterialParams>& materials, const PlasticStressSettings& settings, Real dt,
                         PlasticStressScratch& scratch, PlasticStressReport& report);
-void plasticStressVelocities(const ParticleStore& particles, const NeighbourLists& neighbours,
-                             const CubicSplineKernel& kernel, const std::vector<MaterialParams>& materials, Real dt,
+void plasticStressVelocities(const ParticleStore& particles, const std::vector<MaterialParams>& materials, Real dt,
                              PlasticStressScratch& scratch);
-bool plasticStressUpdate(ParticleStore& particles, const NeighbourLists& neighbours, const CubicSplineKernel& kernel,
-                         const std::vector<MaterialParams>& materials, const PlasticStressSettings& settings,
-                         bool updateYield, PlasticStressScratch& scratch, PlasticStressReport& report);
-void finishPlasticStress(ParticleStore& particles, const NeighbourLists& neighbours, const CubicSplineKernel& kernel,
-                         const std::vector<MaterialParams>& materials, Real dt, PlasticStressScratch& scratch,
+bool plasticStressUpdate(ParticleStore& particles, const std::vector<MaterialParams>& materials,
+                         const PlasticStressSettings& settings, bool updateYield, PlasticStressScratch& scratch,
                          PlasticStressReport& report);
+void finishPlasticStress(ParticleStore& particles, const std::vector<MaterialParams>& materials, Real dt,
+                         PlasticStressScratch& scratch, PlasticStressReport& report);
 
 }  // namespace silt

@@ -345,17 +345,16 @@ class JointPlasticStressStage final : public Stage {
     // changes (evaluated at the same velocities, the stress and the pressure
     // updates together diverged in the tenth step of a standing column).
     for (int iteration = 0; iteration < world.plasticSettings.maxIterations; ++iteration) {
-      plasticStressVelocities(ps, world.fluidNeighbours, world.kernel, world.materials, dt, world.plastic);
+      plasticStressVelocities(ps, world.materials, dt, world.plastic);
       const bool densityDone =
           world.pressureSolver->densityCorrectionIteration(fluid, dt, world.plastic.velocity, ps.velocity, correction);
       wallFrictionIteration(ps, world.boundary, world.boundaryNeighbours, world.kernel, world.materials, dt,
                             world.plastic.velocity, ps.velocity, world.wallFrictionSolve);
-      const bool stressDone = plasticStressUpdate(ps, world.fluidNeighbours, world.kernel, world.materials,
-                                                  world.plasticSettings, true, world.plastic, world.plasticReport);
+      const bool stressDone =
+          plasticStressUpdate(ps, world.materials, world.plasticSettings, true, world.plastic, world.plasticReport);
       if (stressDone && densityDone) break;
     }
-    finishPlasticStress(ps, world.fluidNeighbours, world.kernel, world.materials, dt, world.plastic,
-                        world.plasticReport);
+    finishPlasticStress(ps, world.materials, dt, world.plastic, world.plasticReport);
     world.pressureSolver->finishDensityCorrection(fluid);
     world.granularIterations += std::uint64_t(world.plasticReport.iterations);
     world.densityIterations += std::uint64_t(correction.densityIterations);
