@@ -95,13 +95,13 @@ PressurePass pressurePass(std::size_t light, double fraction) {
   for (std::size_t i = 0; i < ps.size(); ++i) ps.position[i] *= Real(0.97);
   ps.mass[light] *= Real(fraction);
   w.grid.build(ps.position, p.domainMin, p.domainMax - p.domainMin, p.supportRadius);
-  findNeighbours(w.grid, ps.position, p.supportRadius, w.fluidNeighbours);
-  findNeighbours(w.boundary.grid, ps.position, p.supportRadius, w.boundaryNeighbours);
-  computeDensity(ps, w.fluidNeighbours, w.boundary, w.boundaryNeighbours, w.kernel, w.materials);
+  findNeighbours(w.grid, ps.position, w.kernel, w.fluidNeighbours);
+  findNeighbours(w.boundary.grid, ps.position, w.kernel, w.boundaryNeighbours);
+  computeDensity(ps, w.fluidNeighbours, w.boundary, w.boundaryNeighbours, w.materials);
   computePressure(ps, w.materials);
-  computeNonPressureAccelerations(ps, w.fluidNeighbours, w.boundary, w.boundaryNeighbours, w.kernel, w.materials,
+  computeNonPressureAccelerations(ps, w.fluidNeighbours, w.boundary, w.boundaryNeighbours, w.materials,
                                   {p.gravity, p.smoothingLength, p.speedOfSound, p.artificialViscosity});
-  addWcsphPressureAccelerations(ps, w.fluidNeighbours, w.boundary, w.boundaryNeighbours, w.kernel, w.materials);
+  addWcsphPressureAccelerations(ps, w.fluidNeighbours, w.boundary, w.boundaryNeighbours, w.materials);
   return {ps.acceleration, ps.mass};
 }
 }  // namespace

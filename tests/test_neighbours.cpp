@@ -1,7 +1,10 @@
 #include <gtest/gtest.h>
+#include <omp.h>
 
 #include <algorithm>
+#include <cmath>
 #include <random>
+#include <stdexcept>
 
 #include "silt/core/neighbour_grid.h"
 
@@ -101,4 +104,41 @@ TEST(NeighbourGrid, TransposeEqualsTheReverseSearch) {
     ASSERT_EQ(got, expected) << "wall sample " << b;
   }
   EXPECT_GT(transposed.totalPairs(), 1000u);
+}
+
+// With a kernel, the lists are the same, and each slot carries W(r_ij) and
+// dW/dr / r at the pair's distance (to float rounding of r), with 1, 2 and 3
+// threads alike; lists found without one carry none.
+TEST(NeighbourGrid, KernelPerSlotIsTheKernelAtThePairsDistance) {
+  const std::vector<Vec3> points = randomPoints(3000, 17);
+  const CubicSplineKernel kernel(Real(0.03));
+  UniformGrid grid;
+  grid.build(points, Vec3::Zero(), Vec3::Constant(Real(0.3)), kernel.supportRadius());
+  NeighbourLists plain, withKernel;
+  findNeighbours(grid, points, kernel.supportRadius(), plain);
+  EXPECT_FALSE(plain.hasKernels());
+  EXPECT_THROW(plain.requireKernels("test"), std::logic_error);
+  std::vector<NeighbourLists> byThreads(3);
+  for (int threads = 1; threads <= 3; ++threads) {
+    omp_set_num_threads(threads);
+    findNeighbours(grid, points, kernel, byThreads[threads - 1]);
+  }
+  omp_set_num_threads(omp_get_num_procs());
+  withKernel = byThreads[0];
+  ASSERT_TRUE(withKernel.hasKernels());
+  ASSERT_EQ(withKernel.index, plain.index);
+  ASSERT_EQ(withKernel.offset, plain.offset);
+  for (int t = 1; t < 3; ++t) {
+    EXPECT_EQ(byThreads[t].index, withKernel.index);
+    EXPECT_EQ(byThreads[t].kernelValue, withKernel.kernelValue);
+    EXPECT_EQ(byThreads[t].kernelDerivative, withKernel.kernelDerivative);
+  }
+  for (std::size_t i = 0; i < points.size(); ++i)
+    for (std::uint32_t k = withKernel.begin(i); k < withKernel.end(i); ++k) {
+      const Real r = (points[i] - points[withKernel.index[k]]).norm();
+      ASSERT_NEAR(withKernel.kernelValue[k], kernel.value(r), 1e-5 * kernel.valueAtZero());
+      ASSERT_NEAR(withKernel.kernelDerivative[k], kernel.derivativeOverR(r),
+                  1e-5 * std::abs(kernel.derivativeOverR(Real(0.25) * kernel.supportRadius())));
+    }
+  EXPECT_GT(withKernel.totalPairs(), points.size() * 5);
 }

@@ -63,7 +63,7 @@ TEST(PlasticStress, SolveConservesMomentumAndStaysOnOrInsideTheSurface) {
     scale += double(ps.mass[i]) * ps.velocity[i].cast<double>().norm();
   }
   PlasticStressReport report;
-  solvePlasticStress(ps, w.fluidNeighbours, w.kernel, w.materials, w.plasticSettings, Real(1e-4), w.plastic, report);
+  solvePlasticStress(ps, w.fluidNeighbours, w.materials, w.plasticSettings, Real(1e-4), w.plastic, report);
   Vec3d after = Vec3d::Zero();
   for (std::size_t i = 0; i < ps.size(); ++i) after += double(ps.mass[i]) * ps.velocity[i].cast<double>();
   EXPECT_LT((after - before).norm(), 1e-5 * scale);

@@ -154,7 +154,7 @@ TEST(Viscosity, FreeWaterNextToMudKeepsItsOwnViscosity) {
       ps.velocity[i] = ps.material[i] == MaterialIndex(w.params.waterMaterial) ? Vec3(Real(0.1), 0, 0) : Vec3::Zero();
     for (auto& stage : w.stages)  // the neighbours, and the density the viscosity divides by
       if (std::string(stage->name()) == "neighbours" || std::string(stage->name()) == "density") stage->run(w, Real(1e-4));
-    computeNonPressureAccelerations(ps, w.fluidNeighbours, w.boundary, w.boundaryNeighbours, w.kernel, w.materials,
+    computeNonPressureAccelerations(ps, w.fluidNeighbours, w.boundary, w.boundaryNeighbours, w.materials,
                                     {Vec3::Zero(), w.params.smoothingLength, w.params.speedOfSound, 0, true});
     double drag = 0;
     int count = 0;

@@ -68,12 +68,21 @@ void UniformGrid::build(const std::vector<Vec3>& points, const Vec3& origin, con
   for (std::size_t k = 0; k < n; ++k) sortedPoint_[k] = points[sortedIndex_[k]];
 }
 
-void findNeighbours(const UniformGrid& grid, const std::vector<Vec3>& queries, Real radius, NeighbourLists& lists) {
+namespace {
+// Both findNeighbours: with a kernel, each kept slot's W and dW/dr / r are
+// computed right after its query's scan, from the squared distances the scan
+// kept beside the indices (the candidates are still in cache).
+void searchNeighbours(const UniformGrid& grid, const std::vector<Vec3>& queries, Real radius,
+                      const CubicSplineKernel* kernel, NeighbourLists& lists) {
   const std::size_t n = queries.size();
   const Real radius2 = radius * radius;
   lists.offset.assign(n + 1, 0);
   const int maxThreads = omp_get_max_threads();
-  if (int(lists.threadBuffers.size()) < maxThreads) lists.threadBuffers.resize(maxThreads);
+  if (int(lists.threadBuffers.size()) < maxThreads) {
+    lists.threadBuffers.resize(maxThreads);
+    lists.threadValues.resize(maxThreads);
+    lists.threadDerivatives.resize(maxThreads);
+  }
   std::vector<std::size_t> chunkBegin(maxThreads + 1, n);
   int usedThreads = 1;
 #pragma omp parallel
@@ -84,6 +93,8 @@ void findNeighbours(const UniformGrid& grid, const std::vector<Vec3>& queries, R
     const std::size_t begin = n * std::size_t(t) / nt, end = n * std::size_t(t + 1) / nt;
     chunkBegin[t] = begin;
     auto& buffer = lists.threadBuffers[t];
+    auto& values = lists.threadValues[t];  // squared distances until the query is done, then W
+    auto& derivatives = lists.threadDerivatives[t];
     buffer.clear();
     const std::uint32_t* sortedIndex = grid.sortedIndex();
     const Vec3* sortedPoint = grid.sortedPoint();
@@ -92,30 +103,72 @@ void findNeighbours(const UniformGrid& grid, const std::vector<Vec3>& queries, R
       const Vec3 xi = queries[i];
       const std::size_t before = used;
       grid.forEachCandidateRun(xi, [&](std::uint32_t first, std::uint32_t last) {
-        if (buffer.size() < used + (last - first)) buffer.resize(2 * (used + (last - first)) + 1024);
+        if (buffer.size() < used + (last - first)) {
+          buffer.resize(2 * (used + (last - first)) + 1024);
+          if (kernel) values.resize(buffer.size()), derivatives.resize(buffer.size());
+        }
         std::uint32_t* out = buffer.data() + used;
         std::size_t count = 0;
         // Branch-free compaction: write every candidate, keep those inside.
-        for (std::uint32_t k = first; k < last; ++k) {
-          out[count] = sortedIndex[k];
-          count += (xi - sortedPoint[k]).squaredNorm() < radius2;
+        if (kernel) {
+          Real* distance2 = values.data() + used;
+          for (std::uint32_t k = first; k < last; ++k) {
+            const Real r2 = (xi - sortedPoint[k]).squaredNorm();
+            out[count] = sortedIndex[k];
+            distance2[count] = r2;
+            count += r2 < radius2;
+          }
+        } else {
+          for (std::uint32_t k = first; k < last; ++k) {
+            out[count] = sortedIndex[k];
+            count += (xi - sortedPoint[k]).squaredNorm() < radius2;
+          }
         }
         used += count;
       });
+      if (kernel)
+        for (std::size_t k = before; k < used; ++k) {
+          const Real r = std::sqrt(values[k]);
+          values[k] = kernel->value(r);
+          derivatives[k] = kernel->derivativeOverR(r);
+        }
       lists.offset[i + 1] = std::uint32_t(used - before);
     }
     buffer.resize(used);
   }
   for (std::size_t i = 0; i < n; ++i) lists.offset[i + 1] += lists.offset[i];
   lists.index.resize(lists.offset[n]);
+  lists.kernelValue.resize(kernel ? lists.offset[n] : 0);
+  lists.kernelDerivative.resize(kernel ? lists.offset[n] : 0);
 #pragma omp parallel num_threads(usedThreads)
   {
     const int t = omp_get_thread_num();
     if (t < usedThreads) {
       const auto& buffer = lists.threadBuffers[t];
-      std::copy(buffer.begin(), buffer.end(), lists.index.begin() + lists.offset[chunkBegin[t]]);
+      const std::size_t at = lists.offset[chunkBegin[t]];
+      std::copy(buffer.begin(), buffer.end(), lists.index.begin() + at);
+      if (kernel) {
+        std::copy_n(lists.threadValues[t].begin(), buffer.size(), lists.kernelValue.begin() + at);
+        std::copy_n(lists.threadDerivatives[t].begin(), buffer.size(), lists.kernelDerivative.begin() + at);
+      }
     }
   }
+}
+}  // namespace
+
+void NeighbourLists::requireKernels(const char* who) const {
+  if (!hasKernels())
+    throw std::logic_error(std::string(who) +
+                           ": the neighbour lists have no kernel values (findNeighbours with a kernel)");
+}
+
+void findNeighbours(const UniformGrid& grid, const std::vector<Vec3>& queries, Real radius, NeighbourLists& lists) {
+  searchNeighbours(grid, queries, radius, nullptr, lists);
+}
+
+void findNeighbours(const UniformGrid& grid, const std::vector<Vec3>& queries, const CubicSplineKernel& kernel,
+                    NeighbourLists& lists) {
+  searchNeighbours(grid, queries, kernel.supportRadius(), &kernel, lists);
 }
 
 void transposeNeighbours(const NeighbourLists& lists, std::size_t sourceCount, NeighbourLists& transposed) {

@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "silt/core/kernel.h"
 #include "silt/core/types.h"
 
 namespace silt {
@@ -77,17 +78,33 @@ class UniformGrid {
 struct NeighbourLists {
   std::vector<std::uint32_t> offset;
   std::vector<std::uint32_t> index;
+  // With a kernel given to findNeighbours, per slot k: W(r_ij) and
+  // dW/dr / r (so that grad_i W_ij = kernelDerivative[k] (x_i - x_j)), at the
+  // positions the lists were built from. Every pair loop of a step reads
+  // them instead of recomputing the distance and the kernel (the positions
+  // do not change until the step's last stages). Empty otherwise.
+  std::vector<Real> kernelValue;
+  std::vector<Real> kernelDerivative;
   std::vector<std::vector<std::uint32_t>> threadBuffers;  // reused between steps
+  std::vector<std::vector<Real>> threadValues, threadDerivatives;
 
   std::uint32_t begin(std::size_t i) const { return offset[i]; }
   std::uint32_t end(std::size_t i) const { return offset[i + 1]; }
   std::size_t totalPairs() const { return index.size(); }
+  bool hasKernels() const { return kernelValue.size() == index.size() && kernelDerivative.size() == index.size(); }
+  // For the pair loops that read the kernels: lists found without a kernel are a caller's error.
+  void requireKernels(const char* who) const;
 };
 
 // For each query point, the indices of the grid's points within radius (a
 // point itself included when the queries are the grid's points). Parallel
 // over queries; the result does not depend on the thread count.
 void findNeighbours(const UniformGrid& grid, const std::vector<Vec3>& queries, Real radius, NeighbourLists& lists);
+
+// The same within the kernel's support radius, with the kernel's value and
+// derivative per slot (NeighbourLists::kernelValue, kernelDerivative).
+void findNeighbours(const UniformGrid& grid, const std::vector<Vec3>& queries, const CubicSplineKernel& kernel,
+                    NeighbourLists& lists);
 
 // The transpose of lists whose entries index `sourceCount` points: for each
 // source, the queries that listed it, in increasing query order. Exact and

@@ -158,7 +158,7 @@ void DfsphSolver::computeDensity(FluidSystem& s, Real dt, PressureSolveReport& r
 
   // rho_i (the sums of fluid/density.h, term by term in the same order, so
   // the same bits), D_i (BK17 eq. 8 in this form) and the bulk flags, at this
-  // step's positions: one pass over the pairs for the kernel and its gradient.
+  // step's positions: one pass over the pairs, with the lists' kernel and its gradient.
   const std::size_t n = ps.size();
   inverseDiagonal_.resize(n);
   bulk_.resize(n);
@@ -170,6 +170,8 @@ void DfsphSolver::computeDensity(FluidSystem& s, Real dt, PressureSolveReport& r
   const Vec3* x = ps.position.data();
   const Real* m = ps.mass.data();
   const MaterialIndex* mat = ps.material.data();
+  s.neighbours.requireKernels("DfsphSolver::computeDensity");
+  s.boundaryNeighbours.requireKernels("DfsphSolver::computeDensity");
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < n; ++i) {
     gradients_.fraction[i] = massFraction(s.materials[mat[i]], m[i]);
@@ -184,14 +186,12 @@ void DfsphSolver::computeDensity(FluidSystem& s, Real dt, PressureSolveReport& r
     bool uniform = true;     // f_j >= f_i for every neighbour: f_ij = f_i
     for (std::uint32_t k = s.neighbours.begin(i); k < s.neighbours.end(i); ++k) {
       const std::uint32_t j = s.neighbours.index[k];
-      const Vec3 xij = x[i] - x[j];
-      const Real r = xij.norm();
-      numberDensity += s.kernel.value(r);
+      numberDensity += s.neighbours.kernelValue[k];
       if (j == i) {
         gradients_.fluid[k] = Vec3::Zero();
         continue;
       }
-      const Vec3 gradW = s.kernel.gradient(xij, r);
+      const Vec3 gradW = s.neighbours.kernelDerivative[k] * (x[i] - x[j]);
       gradients_.fluid[k] = gradW;
       uniform = uniform && gradients_.fraction[j] >= fi;
       const Real fij = std::min(fi, gradients_.fraction[j]);
@@ -203,10 +203,8 @@ void DfsphSolver::computeDensity(FluidSystem& s, Real dt, PressureSolveReport& r
     Real boundaryVolume = 0;  // sum_b V_b W_ib
     for (std::uint32_t k = s.boundaryNeighbours.begin(i); k < s.boundaryNeighbours.end(i); ++k) {
       const std::uint32_t b = s.boundaryNeighbours.index[k];
-      const Vec3 xib = x[i] - s.boundary.position[b];
-      const Real r = xib.norm();
-      boundaryVolume += s.boundary.volume[b] * s.kernel.value(r);
-      gradients_.wall[k] = s.kernel.gradient(xib, r);
+      boundaryVolume += s.boundary.volume[b] * s.boundaryNeighbours.kernelValue[k];
+      gradients_.wall[k] = s.boundaryNeighbours.kernelDerivative[k] * (x[i] - s.boundary.position[b]);
       wall += s.boundary.volume[b] * gradients_.wall[k];
     }
     ps.density[i] = m[i] * numberDensity + gradients_.restDensity[i] * boundaryVolume;

@@ -1,5 +1,6 @@
 #include "silt/fluid/non_pressure_forces.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "silt/core/laplacian_weight.h"
@@ -9,7 +10,7 @@ namespace silt {
 
 void computeNonPressureAccelerations(ParticleStore& particles, const NeighbourLists& neighbours,
                                      const BoundaryParticles& boundary, const NeighbourLists& boundaryNeighbours,
-                                     const CubicSplineKernel& kernel, const std::vector<MaterialParams>& materials,
+                                     const std::vector<MaterialParams>& materials,
                                      const NonPressureForceParams& params) {
   const std::size_t n = particles.size();
   const Vec3* x = particles.position.data();
@@ -21,34 +22,41 @@ void computeNonPressureAccelerations(ParticleStore& particles, const NeighbourLi
   const Real h = params.smoothingLength;
   const Real epsilon = laplacianEpsilon(h);  // keeps 1/r^2 finite (docs/model.md)
   const Real alphaTerm = 2 * params.artificialViscosity * h * params.speedOfSound;
+  neighbours.requireKernels("computeNonPressureAccelerations");
+  boundaryNeighbours.requireKernels("computeNonPressureAccelerations");
+  const Real* dW = neighbours.kernelDerivative.data();
+  const Real* dWb = boundaryNeighbours.kernelDerivative.data();
 
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < n; ++i) {
     const Vec3 xi = x[i], vi = v[i];
     Vec3 viscous = Vec3::Zero();
     Vec3 artificial = Vec3::Zero();
-    for (std::uint32_t k = neighbours.begin(i); k < neighbours.end(i); ++k) {
+    const bool sandI = materials[mat[i]].isSand;
+    const Real nuI = nuOf[i], rhoI = rho[i];
+    // Both terms are written without a branch on the pair: whether a pair
+    // approaches is random over the pairs. i's own slot has xij = 0 and so a
+    // zero gradient: it adds nothing. With the viscosity solved implicitly and
+    // no artificial viscosity there is no pair term.
+    const bool pairTerms = params.laplacianViscosity || alphaTerm > 0;
+    for (std::uint32_t k = neighbours.begin(i); pairTerms && k < neighbours.end(i); ++k) {
       const std::uint32_t j = neighbours.index[k];
-      if (j == i) continue;
       const Vec3 xij = xi - x[j];
       const Real vDotX = (vi - v[j]).dot(xij);
-      // With the viscosity solved implicitly, only approaching pairs have a term
-      // here: the others skip the kernel.
-      if (!params.laplacianViscosity && !(alphaTerm > 0 && vDotX < 0)) continue;
       const Real r2 = xij.squaredNorm();
-      const Vec3 gradW = kernel.gradient(xij, std::sqrt(r2));
-      const Real deltaJ = rho[j] / m[j];  // number density (Solenthaler & Pajarola 2008)
-      // Laplacian viscosity with the pair's kinematic viscosity (per phase).
+      const Vec3 gradW = dW[k] * xij;
+      const Real invR2 = Real(1) / (r2 + epsilon);
+      // Laplacian viscosity with the pair's kinematic viscosity (per phase),
+      // nu_ij V_j (v_ij . x_ij) / (r^2 + eps) grad W with V_j = m_j / rho_j
+      // (the number density of Solenthaler & Pajarola 2008).
       if (params.laplacianViscosity) {
-        const Real nu = pairViscosity(nuOf[i], materials[mat[i]].isSand, nuOf[j], materials[mat[j]].isSand);
-        viscous += (nu / deltaJ) * (vDotX / (r2 + epsilon)) * gradW;
+        const Real nu = pairViscosity(nuI, sandI, nuOf[j], materials[mat[j]].isSand);
+        viscous += (nu * m[j] / rho[j]) * (vDotX * invR2) * gradW;
       }
       // Artificial viscosity on approaching pairs only (BT07 eq. 11):
       // Pi_ij = -nu_a (v_ij.x_ij) / (r^2 + eps h^2), nu_a = 2 alpha h c / (rho_i + rho_j).
-      if (alphaTerm > 0 && vDotX < 0) {
-        const Real pi = -alphaTerm / (rho[i] + rho[j]) * vDotX / (r2 + epsilon);
-        artificial -= m[j] * pi * gradW;
-      }
+      const Real pi = -alphaTerm / (rhoI + rho[j]) * std::min(vDotX, Real(0)) * invR2;
+      artificial -= m[j] * pi * gradW;
     }
     Vec3 acceleration = kViscosityFactor * viscous + artificial + params.gravity;
 
@@ -63,7 +71,7 @@ void computeNonPressureAccelerations(ParticleStore& particles, const NeighbourLi
       const Real approach = vi.dot(xib);
       if (approach >= 0) continue;
       const Real r2 = xib.squaredNorm();
-      const Vec3 gradW = kernel.gradient(xib, std::sqrt(r2));
+      const Vec3 gradW = dWb[k] * xib;
       const Real nu = sigma * h * params.speedOfSound / (2 * rho[i]);
       const Real pi = -nu * approach / (r2 + epsilon);
       acceleration -= rho0 * boundary.volume[b] * pi * gradW;

@@ -2,7 +2,8 @@
 // The accelerations that do not come from the pressure: gravity, Laplacian
 // viscosity (with simulation.viscositySolver "explicit"), artificial
 // viscosity and the Akinci wall friction. Overwrites
-// particles.acceleration; the pressure solver adds its part after.
+// particles.acceleration; the pressure solver adds its part after. The
+// kernel gradients are the lists' (findNeighbours with the kernel).
 #include <vector>
 
 #include "silt/boundary/boundary_particles.h"
@@ -21,7 +22,7 @@ struct NonPressureForceParams {
 
 void computeNonPressureAccelerations(ParticleStore& particles, const NeighbourLists& neighbours,
                                      const BoundaryParticles& boundary, const NeighbourLists& boundaryNeighbours,
-                                     const CubicSplineKernel& kernel, const std::vector<MaterialParams>& materials,
+                                     const std::vector<MaterialParams>& materials,
                                      const NonPressureForceParams& params);
 
 }  // namespace silt

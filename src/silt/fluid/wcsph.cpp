@@ -11,13 +11,17 @@ namespace silt {
 
 void addWcsphPressureAccelerations(ParticleStore& particles, const NeighbourLists& neighbours,
                                    const BoundaryParticles& boundary, const NeighbourLists& boundaryNeighbours,
-                                   const CubicSplineKernel& kernel, const std::vector<MaterialParams>& materials) {
+                                   const std::vector<MaterialParams>& materials) {
   const std::size_t n = particles.size();
   const Vec3* x = particles.position.data();
   const Real* m = particles.mass.data();
   const Real* rho = particles.density.data();
   const Real* p = particles.pressure.data();
   const MaterialIndex* mat = particles.material.data();
+  neighbours.requireKernels("addWcsphPressureAccelerations");
+  boundaryNeighbours.requireKernels("addWcsphPressureAccelerations");
+  const Real* dW = neighbours.kernelDerivative.data();
+  const Real* dWb = boundaryNeighbours.kernelDerivative.data();
 
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < n; ++i) {
@@ -30,8 +34,7 @@ void addWcsphPressureAccelerations(ParticleStore& particles, const NeighbourList
     for (std::uint32_t k = neighbours.begin(i); k < neighbours.end(i); ++k) {
       const std::uint32_t j = neighbours.index[k];
       if (j == i) continue;
-      const Vec3 xij = xi - x[j];
-      const Vec3 gradW = kernel.gradient(xij, xij.norm());
+      const Vec3 gradW = dW[k] * (xi - x[j]);
       const Real deltaJ = rho[j] / m[j];
       // A pair with a partly absorbed water particle acts as that fraction of
       // a pair (symmetric, so momentum holds): a light particle counts fully
@@ -46,8 +49,7 @@ void addWcsphPressureAccelerations(ParticleStore& particles, const NeighbourList
     const Real invRho0Squared = Real(1) / (rho0 * rho0);
     for (std::uint32_t k = boundaryNeighbours.begin(i); k < boundaryNeighbours.end(i); ++k) {
       const std::uint32_t b = boundaryNeighbours.index[k];
-      const Vec3 xib = xi - boundary.position[b];
-      const Vec3 gradW = kernel.gradient(xib, xib.norm());
+      const Vec3 gradW = dWb[k] * (xi - boundary.position[b]);
       const Real psi = rho0 * boundary.volume[b];
       acceleration -= psi * (p[i] / (rho[i] * rho[i]) + boundary.pressure[b] * invRho0Squared) * gradW;
     }
@@ -69,14 +71,14 @@ void WcsphSolver::prepareStart(ParticleStore& particles, const std::vector<Vec3>
 }
 
 void WcsphSolver::computeDensity(FluidSystem& s, Real, PressureSolveReport&) {
-  silt::computeDensity(s.particles, s.neighbours, s.boundary, s.boundaryNeighbours, s.kernel, s.materials);
+  silt::computeDensity(s.particles, s.neighbours, s.boundary, s.boundaryNeighbours, s.materials);
 }
 
 void WcsphSolver::addPressureAccelerations(FluidSystem& s, Real, PressureSolveReport&) {
   computePressure(s.particles, s.materials);
   extrapolateBoundaryPressure(s.boundary, s.particles.position, s.particles.density, s.particles.pressure,
                               s.boundaryToFluid, s.kernel, s.gravity);
-  addWcsphPressureAccelerations(s.particles, s.neighbours, s.boundary, s.boundaryNeighbours, s.kernel, s.materials);
+  addWcsphPressureAccelerations(s.particles, s.neighbours, s.boundary, s.boundaryNeighbours, s.materials);
 }
 
 }  // namespace silt

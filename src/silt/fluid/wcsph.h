@@ -11,10 +11,11 @@ namespace silt {
 // -sum_j f_ij (p_i/delta_i^2 + p_j/delta_j^2) grad W_ij / m_i with the number
 // density delta = rho / m (Solenthaler & Pajarola 2008), plus the wall
 // samples as frozen particles of mass Psi_b = rho_0 V_b (Akinci 2012 eq. 10)
-// at their extrapolated pressure. f_ij: see massFraction.
+// at their extrapolated pressure. f_ij: see massFraction. The kernel
+// gradients are the lists' (findNeighbours with the kernel).
 void addWcsphPressureAccelerations(ParticleStore& particles, const NeighbourLists& neighbours,
                                    const BoundaryParticles& boundary, const NeighbourLists& boundaryNeighbours,
-                                   const CubicSplineKernel& kernel, const std::vector<MaterialParams>& materials);
+                                   const std::vector<MaterialParams>& materials);
 
 class WcsphSolver final : public PressureSolver {
  public:

@@ -35,7 +35,7 @@ Real rigidTestMeanStress(Real ownPressure, Real interpolatedPressure, Real densi
   return std::max({ownPressure, interpolatedPressure, grainWeight});
 }
 
-void applyGranularFriction(ParticleStore& particles, const NeighbourLists& neighbours, const CubicSplineKernel& kernel,
+void applyGranularFriction(ParticleStore& particles, const NeighbourLists& neighbours,
                            const std::vector<MaterialParams>& materials, Real spacing, Real gravity, Real dt,
                            const GrainBuoyancy& buoyancy, GranularScratch& scratch) {
   const std::size_t n = particles.size();
@@ -47,6 +47,7 @@ void applyGranularFriction(ParticleStore& particles, const NeighbourLists& neigh
   const Real* m = particles.mass.data();
   const Real* rho = particles.density.data();
   const MaterialIndex* mat = particles.material.data();
+  neighbours.requireKernels("applyGranularFriction");
 
   // Pass 1: strain rate, rigid test, frictional stress (gather).
   // Dynamic: only sand (or the interface) works here, and the Morton order groups it,
@@ -61,9 +62,9 @@ void applyGranularFriction(ParticleStore& particles, const NeighbourLists& neigh
     Real pressureSum = 0, volumeSum = 0;  // Shepard interpolation of p over the sand, self included
     auto isSand = [&](std::size_t j) { return materials[mat[j]].isSand; };
     const Mat3 velocityGradient = sandVelocityGradient(
-        i, v, x, m, rho, neighbours, kernel, isSand,
-        [&](std::uint32_t j, const Vec3&, Real r, Real volume, const Vec3&) {
-          const Real weight = volume * kernel.value(r);
+        i, v, x, m, rho, neighbours, isSand,
+        [&](std::uint32_t j, const Vec3&, Real w, Real volume, const Vec3&) {
+          const Real weight = volume * w;
           pressureSum += weight * (particles.pressure[j] - particles.porePressure[j]);
           volumeSum += weight;
         });
@@ -100,8 +101,7 @@ void applyGranularFriction(ParticleStore& particles, const NeighbourLists& neigh
       for (std::uint32_t k = neighbours.begin(i); k < neighbours.end(i); ++k) {
         const std::uint32_t j = neighbours.index[k];
         if (j == i || !materials[mat[j]].isSand) continue;
-        const Vec3 xij = x[i] - x[j];
-        const Vec3 gradW = kernel.gradient(xij, xij.norm());
+        const Vec3 gradW = neighbours.kernelDerivative[k] * (x[i] - x[j]);
         acceleration += m[j] * (termI + scratch.stress[j]) * gradW;
         rigidAcceleration += m[j] * (rigidTermI + scratch.rigidStress[j]) * gradW;
       }

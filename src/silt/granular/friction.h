@@ -52,7 +52,7 @@ struct GrainBuoyancy {
   Real waterDensity = 0;        // rho_w under "terzaghi", else 0
   Real saturation = Real(1e30);  // the saturation from which the pore pressure is solved
 };
-void applyGranularFriction(ParticleStore& particles, const NeighbourLists& neighbours, const CubicSplineKernel& kernel,
+void applyGranularFriction(ParticleStore& particles, const NeighbourLists& neighbours,
                            const std::vector<MaterialParams>& materials, Real spacing, Real gravity, Real dt,
                            const GrainBuoyancy& buoyancy, GranularScratch& scratch);
 

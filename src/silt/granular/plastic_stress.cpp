@@ -123,7 +123,7 @@ void sizeSandPairs(const SolveView& view, const NeighbourLists& neighbours, Sand
 }
 }  // namespace
 
-void beginPlasticStress(ParticleStore& particles, const NeighbourLists& neighbours, const CubicSplineKernel& kernel,
+void beginPlasticStress(ParticleStore& particles, const NeighbourLists& neighbours,
                         const std::vector<MaterialParams>& materials, const PlasticStressSettings& settings, Real dt,
                         PlasticStressScratch& scratch, PlasticStressReport& report) {
   const std::size_t n = particles.size();
@@ -146,6 +146,7 @@ void beginPlasticStress(ParticleStore& particles, const NeighbourLists& neighbou
   const MaterialIndex* mat = particles.material.data();
   Mat3* stress = particles.granularStress.data();
   auto isSand = [&](std::size_t i) { return materials[mat[i]].isSand; };
+  neighbours.requireKernels("beginPlasticStress");
   SandPairCache& pairs = scratch.pairs;
   sizeSandPairs(viewOf(particles, materials), neighbours, pairs);
 
@@ -169,9 +170,8 @@ void beginPlasticStress(ParticleStore& particles, const NeighbourLists& neighbou
     Real pressureSum = 0, weightSum = 0;
     std::uint32_t slot = pairs.offset[i];
     const Mat3 rawGradient = sandVelocityGradient(
-        i, v, x, m, rho, neighbours, kernel, isSand,
-        [&](std::uint32_t j, const Vec3& xij, Real r, Real volume, const Vec3& gradW) {
-          const Real w = kernel.value(r);
+        i, v, x, m, rho, neighbours, isSand,
+        [&](std::uint32_t j, const Vec3& xij, Real w, Real volume, const Vec3& gradW) {
           pairs.index[slot] = j;
           pairs.gradient[slot] = gradW;
           pairs.kernel[slot] = w;
@@ -281,10 +281,10 @@ void finishPlasticStress(ParticleStore& particles, const std::vector<MaterialPar
   report.yielding = std::size_t(yielding);
 }
 
-void solvePlasticStress(ParticleStore& particles, const NeighbourLists& neighbours, const CubicSplineKernel& kernel,
+void solvePlasticStress(ParticleStore& particles, const NeighbourLists& neighbours,
                         const std::vector<MaterialParams>& materials, const PlasticStressSettings& settings, Real dt,
                         PlasticStressScratch& scratch, PlasticStressReport& report) {
-  beginPlasticStress(particles, neighbours, kernel, materials, settings, dt, scratch, report);
+  beginPlasticStress(particles, neighbours, materials, settings, dt, scratch, report);
   for (int iteration = 0; iteration < settings.maxIterations; ++iteration) {
     plasticStressVelocities(particles, materials, dt, scratch);
     if (plasticStressUpdate(particles, materials, settings, false, scratch, report)) break;

@@ -104,7 +104,7 @@ bool projectOntoYieldSurface(Mat3& deviator, Real yield);
 // friction coefficient and cohesion are the saturation laws' (LD09 eq. 6, in
 // the sqrt(3) sigma_s form of MaterialParams). It is begin, the iterations
 // until converged or settings.maxIterations, then finish.
-void solvePlasticStress(ParticleStore& particles, const NeighbourLists& neighbours, const CubicSplineKernel& kernel,
+void solvePlasticStress(ParticleStore& particles, const NeighbourLists& neighbours,
                         const std::vector<MaterialParams>& materials, const PlasticStressSettings& settings, Real dt,
                         PlasticStressScratch& scratch, PlasticStressReport& report);
 
@@ -120,7 +120,7 @@ void solvePlasticStress(ParticleStore& particles, const NeighbourLists& neighbou
 // with updateYield the yield stress following particles.pressure as it is now;
 // it returns whether the residual is under the tolerance. finish: the
 // velocities of the final stress into particles.velocity, and the static flags.
-void beginPlasticStress(ParticleStore& particles, const NeighbourLists& neighbours, const CubicSplineKernel& kernel,
+void beginPlasticStress(ParticleStore& particles, const NeighbourLists& neighbours,
                         const std::vector<MaterialParams>& materials, const PlasticStressSettings& settings, Real dt,
                         PlasticStressScratch& scratch, PlasticStressReport& report);
 void plasticStressVelocities(const ParticleStore& particles, const std::vector<MaterialParams>& materials, Real dt,

@@ -11,33 +11,32 @@
 #include <cstddef>
 #include <cstdint>
 
-#include "silt/core/kernel.h"
 #include "silt/core/neighbour_grid.h"
 
 namespace silt {
 
-// visit(j, xij, r, volume, gradW) is called for every sand neighbour j, i itself
-// included (with gradW = 0), so that a caller gathers its other neighbour sums
-// (pressure, moment matrix) in the same pass. A template, so that the visit
-// inlines: no indirect call inside the per-particle loop.
+// visit(j, xij, w, volume, gradW) is called for every sand neighbour j, i itself
+// included (with gradW = 0), w = W_ij, so that a caller gathers its other
+// neighbour sums (pressure, moment matrix) in the same pass. A template, so
+// that the visit inlines: no indirect call inside the per-particle loop. The
+// kernel is the lists' (findNeighbours with the kernel).
 template <class IsSand, class Visit>
 inline Mat3 sandVelocityGradient(std::size_t i, const Vec3* velocity, const Vec3* position, const Real* mass,
-                                 const Real* density, const NeighbourLists& neighbours,
-                                 const CubicSplineKernel& kernel, const IsSand& isSand, Visit&& visit) {
+                                 const Real* density, const NeighbourLists& neighbours, const IsSand& isSand,
+                                 Visit&& visit) {
   Mat3 gradient = Mat3::Zero();
   const Vec3& ui = velocity[i];
   for (std::uint32_t k = neighbours.begin(i); k < neighbours.end(i); ++k) {
     const std::uint32_t j = neighbours.index[k];
     if (!isSand(j)) continue;
     const Vec3 xij = position[i] - position[j];
-    const Real r = xij.norm();
     const Real volume = mass[j] / density[j];
     if (j == i) {
-      visit(j, xij, r, volume, Vec3::Zero().eval());
+      visit(j, xij, neighbours.kernelValue[k], volume, Vec3::Zero().eval());
       continue;
     }
-    const Vec3 gradW = kernel.gradient(xij, r);
-    visit(j, xij, r, volume, gradW);
+    const Vec3 gradW = neighbours.kernelDerivative[k] * xij;
+    visit(j, xij, neighbours.kernelValue[k], volume, gradW);
     gradient += volume * (velocity[j] - ui) * gradW.transpose();
   }
   return gradient;
@@ -45,9 +44,8 @@ inline Mat3 sandVelocityGradient(std::size_t i, const Vec3* velocity, const Vec3
 
 template <class IsSand>
 inline Mat3 sandVelocityGradient(std::size_t i, const Vec3* velocity, const Vec3* position, const Real* mass,
-                                 const Real* density, const NeighbourLists& neighbours,
-                                 const CubicSplineKernel& kernel, const IsSand& isSand) {
-  return sandVelocityGradient(i, velocity, position, mass, density, neighbours, kernel, isSand,
+                                 const Real* density, const NeighbourLists& neighbours, const IsSand& isSand) {
+  return sandVelocityGradient(i, velocity, position, mass, density, neighbours, isSand,
                               [](std::uint32_t, const Vec3&, Real, Real, const Vec3&) {});
 }
 

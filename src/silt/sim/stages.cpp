@@ -75,7 +75,7 @@ void checkWallEscape(const World& world, Real dt) {
 
 
 // Morton reorder every reorderEvery steps, the cell grid, the fluid and wall
-// neighbour lists and their transpose (walls to fluid).
+// neighbour lists with their kernels, and their transpose (walls to fluid).
 class NeighbourStage final : public Stage {
  public:
   const char* name() const override { return "neighbours"; }
@@ -86,8 +86,9 @@ class NeighbourStage final : public Stage {
     if (world.steps % std::uint64_t(p.reorderEvery) == 0)
       ps.permute(mortonOrder(ps.position, p.domainMin, p.supportRadius));
     world.grid.build(ps.position, p.domainMin, p.domainMax - p.domainMin, p.supportRadius);
-    findNeighbours(world.grid, ps.position, p.supportRadius, world.fluidNeighbours);
-    findNeighbours(world.boundary.grid, ps.position, p.supportRadius, world.boundaryNeighbours);
+    // With the kernel's value and derivative per pair, which the step's pair loops read.
+    findNeighbours(world.grid, ps.position, world.kernel, world.fluidNeighbours);
+    findNeighbours(world.boundary.grid, ps.position, world.kernel, world.boundaryNeighbours);
     transposeNeighbours(world.boundaryNeighbours, world.boundary.size(), world.boundaryToFluid);
   }
 };
@@ -201,7 +202,7 @@ class NonPressureForceStage final : public Stage {
     const SimulationParams& p = world.params;
     const Real penaltySpeed = world.pressureSolver->penaltySpeed(dt, p.spacing);
     computeNonPressureAccelerations(
-        ps, world.fluidNeighbours, world.boundary, world.boundaryNeighbours, world.kernel, world.materials,
+        ps, world.fluidNeighbours, world.boundary, world.boundaryNeighbours, world.materials,
         {p.gravity, p.smoothingLength, penaltySpeed, p.artificialViscosity, world.viscositySolver->explicitTerm()});
     applyWallRepulsion(ps, world.boundary, world.boundaryNeighbours, world.materials, p.spacing, penaltySpeed);
   }
@@ -299,7 +300,7 @@ class GranularStressStage final : public Stage {
   void run(World& world, Real dt) override {
     GrainBuoyancy buoyancy;
     if (world.effectiveStress) buoyancy = {world.params.waterDensity, kSaturatedPores};  // where p_w is solved
-    applyGranularFriction(world.particles, world.fluidNeighbours, world.kernel, world.materials,
+    applyGranularFriction(world.particles, world.fluidNeighbours, world.materials,
                           world.params.spacing, world.params.gravity.norm(), dt, buoyancy, world.granular);
   }
 };
@@ -311,7 +312,7 @@ class PlasticStressStage final : public Stage {
   const char* name() const override { return "plastic stress"; }
   double StageTimes::*timeSlot() const override { return &StageTimes::granular; }
   void run(World& world, Real dt) override {
-    solvePlasticStress(world.particles, world.fluidNeighbours, world.kernel, world.materials, world.plasticSettings,
+    solvePlasticStress(world.particles, world.fluidNeighbours, world.materials, world.plasticSettings,
                        dt, world.plastic, world.plasticReport);
     world.granularIterations += std::uint64_t(world.plasticReport.iterations);
   }
@@ -337,7 +338,7 @@ class JointPlasticStressStage final : public Stage {
     ParticleStore& ps = world.particles;
     FluidSystem fluid = fluidSystem(world);
     PressureSolveReport correction;
-    beginPlasticStress(ps, world.fluidNeighbours, world.kernel, world.materials, world.plasticSettings, dt,
+    beginPlasticStress(ps, world.fluidNeighbours, world.materials, world.plasticSettings, dt,
                        world.plastic, world.plasticReport);
     beginWallFrictionSolve(ps, world.boundary, world.boundaryNeighbours, world.kernel, world.materials,
                            world.params.spacing, world.wallFrictionSolve);
