@@ -69,9 +69,12 @@ void UniformGrid::build(const std::vector<Vec3>& points, const Vec3& origin, con
 }
 
 namespace {
-// Both findNeighbours: with a kernel, each kept slot's W and dW/dr / r are
-// computed right after its query's scan, from the squared distances the scan
-// kept beside the indices (the candidates are still in cache).
+// Both findNeighbours: with a kernel, the scan keeps each candidate's sorted
+// slot, and right after the query's scan a pass over the kept ones (a third
+// or less of the candidates, still in cache) computes W and dW/dr / r and
+// puts the point's index in the slot. Keeping the squared distance beside
+// every candidate instead (a second store per candidate) made the dam break
+// bench 3 % slower (docs/performance.md).
 void searchNeighbours(const UniformGrid& grid, const std::vector<Vec3>& queries, Real radius,
                       const CubicSplineKernel* kernel, NeighbourLists& lists) {
   const std::size_t n = queries.size();
@@ -93,7 +96,7 @@ void searchNeighbours(const UniformGrid& grid, const std::vector<Vec3>& queries,
     const std::size_t begin = n * std::size_t(t) / nt, end = n * std::size_t(t + 1) / nt;
     chunkBegin[t] = begin;
     auto& buffer = lists.threadBuffers[t];
-    auto& values = lists.threadValues[t];  // squared distances until the query is done, then W
+    auto& values = lists.threadValues[t];
     auto& derivatives = lists.threadDerivatives[t];
     buffer.clear();
     const std::uint32_t* sortedIndex = grid.sortedIndex();
@@ -110,13 +113,10 @@ void searchNeighbours(const UniformGrid& grid, const std::vector<Vec3>& queries,
         std::uint32_t* out = buffer.data() + used;
         std::size_t count = 0;
         // Branch-free compaction: write every candidate, keep those inside.
-        if (kernel) {
-          Real* distance2 = values.data() + used;
+        if (kernel) {  // the sorted slot for now: the kernel pass below reads its point again
           for (std::uint32_t k = first; k < last; ++k) {
-            const Real r2 = (xi - sortedPoint[k]).squaredNorm();
-            out[count] = sortedIndex[k];
-            distance2[count] = r2;
-            count += r2 < radius2;
+            out[count] = k;
+            count += (xi - sortedPoint[k]).squaredNorm() < radius2;
           }
         } else {
           for (std::uint32_t k = first; k < last; ++k) {
@@ -128,9 +128,11 @@ void searchNeighbours(const UniformGrid& grid, const std::vector<Vec3>& queries,
       });
       if (kernel)
         for (std::size_t k = before; k < used; ++k) {
-          const Real r = std::sqrt(values[k]);
+          const std::uint32_t slot = buffer[k];
+          const Real r = std::sqrt((xi - sortedPoint[slot]).squaredNorm());
           values[k] = kernel->value(r);
           derivatives[k] = kernel->derivativeOverR(r);
+          buffer[k] = sortedIndex[slot];
         }
       lists.offset[i + 1] = std::uint32_t(used - before);
     }
