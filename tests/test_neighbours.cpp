@@ -117,7 +117,7 @@ TEST(NeighbourGrid, KernelPerSlotIsTheKernelAtThePairsDistance) {
   NeighbourLists plain, withKernel;
   findNeighbours(grid, points, kernel.supportRadius(), plain);
   EXPECT_FALSE(plain.hasKernels());
-  EXPECT_THROW(plain.requireKernels("test"), std::logic_error);
+  EXPECT_THROW(plain.requireKernels("test", points.size()), std::logic_error);
   std::vector<NeighbourLists> byThreads(3);
   for (int threads = 1; threads <= 3; ++threads) {
     omp_set_num_threads(threads);
@@ -141,4 +141,25 @@ TEST(NeighbourGrid, KernelPerSlotIsTheKernelAtThePairsDistance) {
                   1e-5 * std::abs(kernel.derivativeOverR(Real(0.25) * kernel.supportRadius())));
     }
   EXPECT_GT(withKernel.totalPairs(), points.size() * 5);
+  EXPECT_NO_THROW(withKernel.requireKernels("test", points.size()));
+  EXPECT_THROW(withKernel.requireKernels("test", points.size() + 1), std::logic_error);
+
+  // Lists reused for fewer queries, then for bare lists, then again with the
+  // kernel (the thread buffers keep their size between searches) are the
+  // lists found afresh.
+  const std::vector<Vec3> fewer(points.begin(), points.begin() + 1000);
+  NeighbourLists reused = byThreads[1], fresh;
+  findNeighbours(grid, fewer, kernel, reused);
+  findNeighbours(grid, fewer, kernel, fresh);
+  EXPECT_EQ(reused.offset, fresh.offset);
+  EXPECT_EQ(reused.index, fresh.index);
+  EXPECT_EQ(reused.kernelValue, fresh.kernelValue);
+  EXPECT_EQ(reused.kernelDerivative, fresh.kernelDerivative);
+  findNeighbours(grid, points, kernel.supportRadius(), reused);
+  EXPECT_EQ(reused.index, plain.index);
+  EXPECT_FALSE(reused.hasKernels());
+  findNeighbours(grid, points, kernel, reused);
+  EXPECT_EQ(reused.index, withKernel.index);
+  EXPECT_EQ(reused.kernelValue, withKernel.kernelValue);
+  EXPECT_EQ(reused.kernelDerivative, withKernel.kernelDerivative);
 }

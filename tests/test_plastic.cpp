@@ -56,6 +56,10 @@ TEST(PlasticStress, SolveConservesMomentumAndStaysOnOrInsideTheSurface) {
   World w = test::loadWorld("scenes/sand_column.json", {"materials.sand.granularModel=\"druckerPrager\""});
   advanceTo(w, 0.02);
   ParticleStore& ps = w.particles;
+  // The lists at the current positions (the last step's are at its start).
+  const SimulationParams& p = w.params;
+  w.grid.build(ps.position, p.domainMin, p.domainMax - p.domainMin, p.supportRadius);
+  findNeighbours(w.grid, ps.position, w.kernel, w.fluidNeighbours);
   Vec3d before = Vec3d::Zero();
   double scale = 0;
   for (std::size_t i = 0; i < ps.size(); ++i) {

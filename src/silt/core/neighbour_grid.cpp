@@ -86,6 +86,7 @@ void searchNeighbours(const UniformGrid& grid, const std::vector<Vec3>& queries,
     lists.threadValues.resize(maxThreads);
     lists.threadDerivatives.resize(maxThreads);
   }
+  lists.threadUsed.assign(maxThreads, 0);
   std::vector<std::size_t> chunkBegin(maxThreads + 1, n);
   int usedThreads = 1;
 #pragma omp parallel
@@ -98,7 +99,9 @@ void searchNeighbours(const UniformGrid& grid, const std::vector<Vec3>& queries,
     auto& buffer = lists.threadBuffers[t];
     auto& values = lists.threadValues[t];
     auto& derivatives = lists.threadDerivatives[t];
-    buffer.clear();
+    if (kernel && values.size() < buffer.size()) values.resize(buffer.size()), derivatives.resize(buffer.size());
+    // The buffers keep their size from step to step (growing them zero-fills
+    // the new part: 4.5 % of a dam break step when they were cleared each time).
     const std::uint32_t* sortedIndex = grid.sortedIndex();
     const Vec3* sortedPoint = grid.sortedPoint();
     std::size_t used = 0;
@@ -136,7 +139,7 @@ void searchNeighbours(const UniformGrid& grid, const std::vector<Vec3>& queries,
         }
       lists.offset[i + 1] = std::uint32_t(used - before);
     }
-    buffer.resize(used);
+    lists.threadUsed[t] = used;
   }
   for (std::size_t i = 0; i < n; ++i) lists.offset[i + 1] += lists.offset[i];
   lists.index.resize(lists.offset[n]);
@@ -146,22 +149,25 @@ void searchNeighbours(const UniformGrid& grid, const std::vector<Vec3>& queries,
   {
     const int t = omp_get_thread_num();
     if (t < usedThreads) {
-      const auto& buffer = lists.threadBuffers[t];
-      const std::size_t at = lists.offset[chunkBegin[t]];
-      std::copy(buffer.begin(), buffer.end(), lists.index.begin() + at);
+      const std::size_t at = lists.offset[chunkBegin[t]], used = lists.threadUsed[t];
+      std::copy_n(lists.threadBuffers[t].begin(), used, lists.index.begin() + at);
       if (kernel) {
-        std::copy_n(lists.threadValues[t].begin(), buffer.size(), lists.kernelValue.begin() + at);
-        std::copy_n(lists.threadDerivatives[t].begin(), buffer.size(), lists.kernelDerivative.begin() + at);
+        std::copy_n(lists.threadValues[t].begin(), used, lists.kernelValue.begin() + at);
+        std::copy_n(lists.threadDerivatives[t].begin(), used, lists.kernelDerivative.begin() + at);
       }
     }
   }
 }
 }  // namespace
 
-void NeighbourLists::requireKernels(const char* who) const {
+void NeighbourLists::requireKernels(const char* who, std::size_t queryCount) const {
   if (!hasKernels())
     throw std::logic_error(std::string(who) +
                            ": the neighbour lists have no kernel values (findNeighbours with a kernel)");
+  if (offset.size() != queryCount + 1)
+    throw std::logic_error(std::string(who) + ": the neighbour lists are for " +
+                           std::to_string(offset.empty() ? 0 : offset.size() - 1) + " queries, not " +
+                           std::to_string(queryCount) + " (found before particles were added or removed)");
 }
 
 void findNeighbours(const UniformGrid& grid, const std::vector<Vec3>& queries, Real radius, NeighbourLists& lists) {

@@ -87,13 +87,17 @@ struct NeighbourLists {
   std::vector<Real> kernelDerivative;
   std::vector<std::vector<std::uint32_t>> threadBuffers;  // reused between steps
   std::vector<std::vector<Real>> threadValues, threadDerivatives;
+  std::vector<std::size_t> threadUsed;  // the slots of each thread's buffers in use
 
   std::uint32_t begin(std::size_t i) const { return offset[i]; }
   std::uint32_t end(std::size_t i) const { return offset[i + 1]; }
   std::size_t totalPairs() const { return index.size(); }
   bool hasKernels() const { return kernelValue.size() == index.size() && kernelDerivative.size() == index.size(); }
-  // For the pair loops that read the kernels: lists found without a kernel are a caller's error.
-  void requireKernels(const char* who) const;
+  // For the pair loops that read the kernels: lists found without a kernel,
+  // or for another number of queries (particles added or removed since), are a
+  // caller's error. The lists hold until the positions move: a stage that
+  // runs after the step's integration must search again.
+  void requireKernels(const char* who, std::size_t queryCount) const;
 };
 
 // For each query point, the indices of the grid's points within radius (a

@@ -6,8 +6,8 @@ void computeDensity(ParticleStore& particles, const NeighbourLists& neighbours, 
                     const NeighbourLists& boundaryNeighbours, const std::vector<MaterialParams>& materials) {
   const std::size_t n = particles.size();
   const Real* vb = boundary.volume.data();
-  neighbours.requireKernels("computeDensity");
-  boundaryNeighbours.requireKernels("computeDensity");
+  neighbours.requireKernels("computeDensity", n);
+  boundaryNeighbours.requireKernels("computeDensity", n);
   const Real* w = neighbours.kernelValue.data();
   const Real* wb = boundaryNeighbours.kernelValue.data();
 #pragma omp parallel for schedule(static)

@@ -170,8 +170,8 @@ void DfsphSolver::computeDensity(FluidSystem& s, Real dt, PressureSolveReport& r
   const Vec3* x = ps.position.data();
   const Real* m = ps.mass.data();
   const MaterialIndex* mat = ps.material.data();
-  s.neighbours.requireKernels("DfsphSolver::computeDensity");
-  s.boundaryNeighbours.requireKernels("DfsphSolver::computeDensity");
+  s.neighbours.requireKernels("DfsphSolver::computeDensity", n);
+  s.boundaryNeighbours.requireKernels("DfsphSolver::computeDensity", n);
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < n; ++i) {
     gradients_.fraction[i] = massFraction(s.materials[mat[i]], m[i]);

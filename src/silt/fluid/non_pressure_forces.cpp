@@ -22,8 +22,8 @@ void computeNonPressureAccelerations(ParticleStore& particles, const NeighbourLi
   const Real h = params.smoothingLength;
   const Real epsilon = laplacianEpsilon(h);  // keeps 1/r^2 finite (docs/model.md)
   const Real alphaTerm = 2 * params.artificialViscosity * h * params.speedOfSound;
-  neighbours.requireKernels("computeNonPressureAccelerations");
-  boundaryNeighbours.requireKernels("computeNonPressureAccelerations");
+  neighbours.requireKernels("computeNonPressureAccelerations", n);
+  boundaryNeighbours.requireKernels("computeNonPressureAccelerations", n);
   const Real* dW = neighbours.kernelDerivative.data();
   const Real* dWb = boundaryNeighbours.kernelDerivative.data();
 

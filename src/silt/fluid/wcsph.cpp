@@ -18,8 +18,8 @@ void addWcsphPressureAccelerations(ParticleStore& particles, const NeighbourList
   const Real* rho = particles.density.data();
   const Real* p = particles.pressure.data();
   const MaterialIndex* mat = particles.material.data();
-  neighbours.requireKernels("addWcsphPressureAccelerations");
-  boundaryNeighbours.requireKernels("addWcsphPressureAccelerations");
+  neighbours.requireKernels("addWcsphPressureAccelerations", n);
+  boundaryNeighbours.requireKernels("addWcsphPressureAccelerations", n);
   const Real* dW = neighbours.kernelDerivative.data();
   const Real* dWb = boundaryNeighbours.kernelDerivative.data();
 

@@ -47,7 +47,7 @@ void applyGranularFriction(ParticleStore& particles, const NeighbourLists& neigh
   const Real* m = particles.mass.data();
   const Real* rho = particles.density.data();
   const MaterialIndex* mat = particles.material.data();
-  neighbours.requireKernels("applyGranularFriction");
+  neighbours.requireKernels("applyGranularFriction", n);
 
   // Pass 1: strain rate, rigid test, frictional stress (gather).
   // Dynamic: only sand (or the interface) works here, and the Morton order groups it,

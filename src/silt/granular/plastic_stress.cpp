@@ -41,7 +41,6 @@ bool projectOntoYieldSurface(Mat3& deviator, Real yield) {
 namespace {
 struct SolveView {
   std::size_t n;
-  const Vec3* x;
   const Real* m;
   const Real* rho;
   const MaterialIndex* mat;
@@ -50,8 +49,7 @@ struct SolveView {
 };
 
 SolveView viewOf(const ParticleStore& particles, const std::vector<MaterialParams>& materials) {
-  return {particles.size(), particles.position.data(), particles.mass.data(), particles.density.data(),
-          particles.material.data(), materials};
+  return {particles.size(), particles.mass.data(), particles.density.data(), particles.material.data(), materials};
 }
 
 // (1)'s right side for particle i, from the Shepard mean of p - p_w over the
@@ -90,14 +88,13 @@ void stressVelocities(const SolveView& view, const SandPairCache& pairs, const s
   }
 }
 
-// The plain velocity gradient sum_j V_j (u_j - u_i) (x) grad W_ij over the
-// step's sand pairs (granular/velocity_gradient.h's, term by term).
+// The plain velocity gradient over the step's sand pairs, by the same term
+// as granular/velocity_gradient.h's.
 Mat3 cachedVelocityGradient(const SandPairCache& pairs, std::size_t i, const Vec3* velocity) {
   Mat3 gradient = Mat3::Zero();
-  const Vec3& ui = velocity[i];
   for (std::uint32_t k = pairs.offset[i]; k < pairs.offset[i + 1]; ++k) {
     const std::uint32_t j = pairs.index[k];
-    gradient += pairs.volume[j] * (velocity[j] - ui) * pairs.gradient[k].transpose();
+    addVelocityGradientTerm(gradient, pairs.volume[j], velocity[j] - velocity[i], pairs.gradient[k]);
   }
   return gradient;
 }
@@ -146,7 +143,7 @@ void beginPlasticStress(ParticleStore& particles, const NeighbourLists& neighbou
   const MaterialIndex* mat = particles.material.data();
   Mat3* stress = particles.granularStress.data();
   auto isSand = [&](std::size_t i) { return materials[mat[i]].isSand; };
-  neighbours.requireKernels("beginPlasticStress");
+  neighbours.requireKernels("beginPlasticStress", particles.size());
   SandPairCache& pairs = scratch.pairs;
   sizeSandPairs(viewOf(particles, materials), neighbours, pairs);
 

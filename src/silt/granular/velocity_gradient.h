@@ -15,6 +15,11 @@
 
 namespace silt {
 
+// One pair's term, V_j (u_j - u_i) (x) grad_i W_ij, added to the gradient.
+inline void addVelocityGradientTerm(Mat3& gradient, Real volume, const Vec3& velocityDifference, const Vec3& gradW) {
+  gradient += volume * velocityDifference * gradW.transpose();
+}
+
 // visit(j, xij, w, volume, gradW) is called for every sand neighbour j, i itself
 // included (with gradW = 0), w = W_ij, so that a caller gathers its other
 // neighbour sums (pressure, moment matrix) in the same pass. A template, so
@@ -37,7 +42,7 @@ inline Mat3 sandVelocityGradient(std::size_t i, const Vec3* velocity, const Vec3
     }
     const Vec3 gradW = neighbours.kernelDerivative[k] * xij;
     visit(j, xij, neighbours.kernelValue[k], volume, gradW);
-    gradient += volume * (velocity[j] - ui) * gradW.transpose();
+    addVelocityGradientTerm(gradient, volume, velocity[j] - ui, gradW);
   }
   return gradient;
 }
