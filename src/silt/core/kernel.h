@@ -1,6 +1,7 @@
 #pragma once
 // Cubic spline (Monaghan M4) written with the support radius h_s, q = r / h_s.
 // docs/model.md [SRC: SPlisHSPlasH SPHKernels.h, CubicKernel].
+#include <algorithm>
 #include <cmath>
 
 #include "silt/core/types.h"
@@ -40,6 +41,24 @@ class CubicSplineKernel {
     if (q <= Real(0.5)) return scale * q * (Real(3) * q - Real(2));
     const Real a = Real(1) - q;
     return -scale * a * a;
+  }
+
+  // value(r) and derivativeOverR(r) together, term by term the same
+  // expressions (the same bits), with both pieces computed and one selected
+  // instead of a branch on r: the neighbour search's kernel pass, where the
+  // distances of a jittered lattice make that branch unpredictable
+  // (docs/performance.md).
+  void valueAndDerivativeOverR(Real r, Real& value, Real& derivative) const {
+    const Real q = r * invSupport_;
+    const Real q2 = q * q;
+    const Real a = Real(1) - q;
+    const Real innerValue = k_ * (Real(6) * q2 * q - Real(6) * q2 + Real(1));
+    const Real outerValue = k_ * Real(2) * a * a * a;
+    value = q <= Real(0.5) ? innerValue : (q <= Real(1) ? outerValue : Real(0));
+    const Real scale = l_ / (std::max(r, Real(1e-9)) * supportRadius_);  // no division by 0
+    const Real innerDerivative = scale * q * (Real(3) * q - Real(2));
+    const Real outerDerivative = -scale * a * a;
+    derivative = (q > Real(1) || r <= Real(1e-9)) ? Real(0) : (q <= Real(0.5) ? innerDerivative : outerDerivative);
   }
 
   // grad_i W(x_i - x_j) for xij = x_i - x_j with |xij| = r.

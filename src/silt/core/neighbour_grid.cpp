@@ -2,6 +2,10 @@
 
 #include <omp.h>
 
+#if defined(__AVX512F__) && defined(__AVX512VL__)
+#include <immintrin.h>
+#endif
+
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -61,14 +65,29 @@ void UniformGrid::build(const std::vector<Vec3>& points, const Vec3& origin, con
   for (std::size_t i = 0; i < n; ++i) ++cellStart_[cellOfPoint_[i] + 1];
   for (std::size_t c = 0; c < cells; ++c) cellStart_[c + 1] += cellStart_[c];
   sortedIndex_.resize(n);
-  std::vector<std::uint32_t> fill(cellStart_.begin(), cellStart_.end() - 1);
-  for (std::size_t i = 0; i < n; ++i) sortedIndex_[fill[cellOfPoint_[i]]++] = std::uint32_t(i);
+  // The fill pointers in a member, so that no step allocates them afresh
+  // (a vector of cells freshly mapped each step page-faults in every page).
+  cellFill_.assign(cellStart_.begin(), cellStart_.end() - 1);
+  for (std::size_t i = 0; i < n; ++i) sortedIndex_[cellFill_[cellOfPoint_[i]]++] = std::uint32_t(i);
   sortedPoint_.resize(n);
 #pragma omp parallel for schedule(static)
   for (std::size_t k = 0; k < n; ++k) sortedPoint_[k] = points[sortedIndex_[k]];
+  for (auto& coordinate : sortedCoordinate_) coordinate.assign(n + kScanBlock, Real(0));
+#pragma omp parallel for schedule(static)
+  for (std::size_t k = 0; k < n; ++k)
+    for (int a = 0; a < 3; ++a) sortedCoordinate_[a][k] = sortedPoint_[k][a];
 }
 
 namespace {
+// The scan's block in AVX-512VL intrinsics where the build targets it
+// (-march=native on a CPU that has it, and Real is float); elsewhere the
+// portable loop below, which the compiler vectorises but compacts slot by slot.
+#if defined(__AVX512F__) && defined(__AVX512VL__) && !defined(SILT_USE_DOUBLE)
+#define SILT_SCAN_AVX512 1
+#else
+#define SILT_SCAN_AVX512 0
+#endif
+
 // Both findNeighbours: with a kernel, the scan keeps each candidate's sorted
 // slot, and right after the query's scan a pass over the kept ones (a third
 // or less of the candidates, still in cache) computes W and dW/dr / r and
@@ -85,6 +104,7 @@ void searchNeighbours(const UniformGrid& grid, const std::vector<Vec3>& queries,
     lists.threadBuffers.resize(maxThreads);
     lists.threadValues.resize(maxThreads);
     lists.threadDerivatives.resize(maxThreads);
+    lists.threadSquaredDistances.resize(maxThreads);
   }
   lists.threadUsed.assign(maxThreads, 0);
   std::vector<std::size_t> chunkBegin(maxThreads + 1, n);
@@ -100,43 +120,94 @@ void searchNeighbours(const UniformGrid& grid, const std::vector<Vec3>& queries,
     auto& values = lists.threadValues[t];
     auto& derivatives = lists.threadDerivatives[t];
     if (kernel && values.size() < buffer.size()) values.resize(buffer.size()), derivatives.resize(buffer.size());
+    auto& squaredDistances = lists.threadSquaredDistances[t];
+    if (squaredDistances.size() < buffer.size()) squaredDistances.resize(buffer.size());
     // The buffers keep their size from step to step (growing them zero-fills
     // the new part: 4.5 % of a dam break step when they were cleared each time).
     const std::uint32_t* sortedIndex = grid.sortedIndex();
-    const Vec3* sortedPoint = grid.sortedPoint();
+    const Real *sortedX = grid.sortedCoordinate(0), *sortedY = grid.sortedCoordinate(1),
+               *sortedZ = grid.sortedCoordinate(2);
+    constexpr std::uint32_t kBlock = UniformGrid::kScanBlock;
     std::size_t used = 0;
     for (std::size_t i = begin; i < end; ++i) {
       const Vec3 xi = queries[i];
+      const Real qx = xi[0], qy = xi[1], qz = xi[2];
+#if SILT_SCAN_AVX512
+      const __m256 vqx = _mm256_set1_ps(qx), vqy = _mm256_set1_ps(qy), vqz = _mm256_set1_ps(qz);
+      const __m256 vradius2 = _mm256_set1_ps(radius2);
+#endif
       const std::size_t before = used;
       grid.forEachCandidateRun(xi, [&](std::uint32_t first, std::uint32_t last) {
-        if (buffer.size() < used + (last - first)) {
-          buffer.resize(2 * (used + (last - first)) + 1024);
+        if (buffer.size() < used + (last - first) + kBlock) {
+          buffer.resize(2 * (used + (last - first) + kBlock) + 1024);
           if (kernel) values.resize(buffer.size()), derivatives.resize(buffer.size());
+          squaredDistances.resize(buffer.size());
         }
         std::uint32_t* out = buffer.data() + used;
+        Real* outDistance2 = squaredDistances.data() + used;
         std::size_t count = 0;
-        // Branch-free compaction: write every candidate, keep those inside.
-        if (kernel) {  // the sorted slot for now: the kernel pass below reads its point again
-          for (std::uint32_t k = first; k < last; ++k) {
-            out[count] = k;
-            count += (xi - sortedPoint[k]).squaredNorm() < radius2;
+        // Whole blocks of kBlock candidates from the coordinate arrays, the
+        // slots past the run masked off: a loop the compiler vectorises, with
+        // a trip count (one block for most runs of 5 cells) the branch
+        // predictor foresees, where a loop over the run's own length
+        // mispredicted its exit once per run. Then a branch-free compaction
+        // of the kept slots, in order (the kernel pass below reads their points).
+#if SILT_SCAN_AVX512
+        // AVX-512VL: the block's squared distances, the mask of the kept
+        // ones, and both compressed into place with one instruction each.
+        const __m256i lanes = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
+        for (std::uint32_t k0 = first; k0 < last; k0 += kBlock) {
+          const __m256 dx = _mm256_sub_ps(vqx, _mm256_loadu_ps(sortedX + k0));
+          const __m256 dy = _mm256_sub_ps(vqy, _mm256_loadu_ps(sortedY + k0));
+          const __m256 dz = _mm256_sub_ps(vqz, _mm256_loadu_ps(sortedZ + k0));
+          const __m256 d2 = _mm256_fmadd_ps(dz, dz, _mm256_fmadd_ps(dy, dy, _mm256_mul_ps(dx, dx)));
+          const std::uint32_t remaining = last - k0;
+          const __mmask8 inRun = remaining >= kBlock ? __mmask8(0xff) : __mmask8((1u << remaining) - 1);
+          const __mmask8 keep = _mm256_mask_cmp_ps_mask(inRun, d2, vradius2, _CMP_LT_OQ);
+          const __m256i slots = _mm256_add_epi32(_mm256_set1_epi32(int(k0)), lanes);
+          _mm256_storeu_si256(reinterpret_cast<__m256i*>(out + count), _mm256_maskz_compress_epi32(keep, slots));
+          _mm256_storeu_ps(outDistance2 + count, _mm256_maskz_compress_ps(keep, d2));
+          count += std::size_t(__builtin_popcount(keep));
+        }
+#else
+        for (std::uint32_t k0 = first; k0 < last; k0 += kBlock) {
+          const Real *bx = sortedX + k0, *by = sortedY + k0, *bz = sortedZ + k0;
+          const int remaining = int(last - k0);
+          int keep[kBlock];
+          Real distance2[kBlock];
+#pragma omp simd
+          for (int j = 0; j < int(kBlock); ++j) {
+            const Real dx = qx - bx[j], dy = qy - by[j], dz = qz - bz[j];
+            distance2[j] = dx * dx + dy * dy + dz * dz;
+            keep[j] = int(distance2[j] < radius2) & int(j < remaining);
           }
-        } else {
-          for (std::uint32_t k = first; k < last; ++k) {
-            out[count] = sortedIndex[k];
-            count += (xi - sortedPoint[k]).squaredNorm() < radius2;
+          for (int j = 0; j < kBlock; ++j) {
+            out[count] = k0 + std::uint32_t(j);
+            outDistance2[count] = distance2[j];
+            count += std::size_t(keep[j]);
           }
         }
+#endif
         used += count;
       });
-      if (kernel)
-        for (std::size_t k = before; k < used; ++k) {
-          const std::uint32_t slot = buffer[k];
-          const Real r = std::sqrt((xi - sortedPoint[slot]).squaredNorm());
-          values[k] = kernel->value(r);
-          derivatives[k] = kernel->derivativeOverR(r);
-          buffer[k] = sortedIndex[slot];
+      if (kernel) {
+        // In whole blocks too (the buffers have kBlock slots to spare past
+        // `used`), so that every slot takes the same vector path wherever
+        // its thread's chunk puts it: a loop with a scalar head or tail would
+        // round some slots differently (fused multiply-adds), and the lists
+        // would depend on the thread count. Eigen's packet sqrt, because
+        // std::sqrt's errno keeps a loop scalar.
+        Real* r = squaredDistances.data();
+        Real* w = values.data();
+        Real* dw = derivatives.data();
+        for (std::size_t k = before; k < used; k += kBlock) {
+          Eigen::Map<Eigen::Array<Real, kBlock, 1>> distance(r + k);
+          distance = distance.sqrt();
+#pragma omp simd
+          for (int j = 0; j < int(kBlock); ++j) kernel->valueAndDerivativeOverR(r[k + j], w[k + j], dw[k + j]);
         }
+      }
+      for (std::size_t k = before; k < used; ++k) buffer[k] = sortedIndex[buffer[k]];
       lists.offset[i + 1] = std::uint32_t(used - before);
     }
     lists.threadUsed[t] = used;

@@ -48,6 +48,11 @@ class UniformGrid {
   }
   const std::uint32_t* sortedIndex() const { return sortedIndex_.data(); }
   const Vec3* sortedPoint() const { return sortedPoint_.data(); }
+  // The same points by coordinate (x, y, z arrays in cell order), each padded
+  // with kScanBlock zeros past the last point, so that a scan may read a whole
+  // block past the end of a run.
+  const Real* sortedCoordinate(int axis) const { return sortedCoordinate_[axis].data(); }
+  static constexpr int kScanBlock = 8;
 
   std::size_t cellCount() const { return cellStart_.empty() ? 0 : cellStart_.size() - 1; }
   Real cellSize() const { return cellSize_; }
@@ -70,7 +75,9 @@ class UniformGrid {
   std::vector<std::uint32_t> cellStart_;   // size cells + 1
   std::vector<std::uint32_t> sortedIndex_;  // point indices sorted by cell
   std::vector<std::uint32_t> cellOfPoint_;
+  std::vector<std::uint32_t> cellFill_;  // the counting sort's next slot per cell
   std::vector<Vec3> sortedPoint_;  // points in cell order
+  std::vector<Real> sortedCoordinate_[3];
 };
 
 // Neighbour lists in compressed-row form: the neighbours of query i are
@@ -86,7 +93,7 @@ struct NeighbourLists {
   std::vector<Real> kernelValue;
   std::vector<Real> kernelDerivative;
   std::vector<std::vector<std::uint32_t>> threadBuffers;  // reused between steps
-  std::vector<std::vector<Real>> threadValues, threadDerivatives;
+  std::vector<std::vector<Real>> threadValues, threadDerivatives, threadSquaredDistances;
   std::vector<std::size_t> threadUsed;  // the slots of each thread's buffers in use
 
   std::uint32_t begin(std::size_t i) const { return offset[i]; }
