@@ -28,7 +28,7 @@ void ImplicitViscositySolver::multiply(const ParticleStore& ps, const NeighbourL
 }
 
 void ImplicitViscositySolver::apply(ParticleStore& ps, const NeighbourLists& neighbours,
-                                    const CubicSplineKernel& kernel, const std::vector<MaterialParams>& materials,
+                                    const CubicSplineKernel& /*kernel: the lists carry it*/, const std::vector<MaterialParams>& materials,
                                     Real smoothingLength, Real dt, ViscositySolveReport& report) {
   const std::size_t n = ps.size();
   report = {};
@@ -43,6 +43,7 @@ void ImplicitViscositySolver::apply(ParticleStore& ps, const NeighbourLists& nei
   const Real* nu = ps.viscosity.data();
   const MaterialIndex* mat = ps.material.data();
   const Real epsilon = laplacianEpsilon(smoothingLength);
+  neighbours.requireKernels("ImplicitViscositySolver::apply", n);
 
   // The pair terms, the diagonal blocks, the start x_0 = v* and r_0 = b - A x_0.
 #pragma omp parallel for schedule(static)
@@ -63,7 +64,7 @@ void ImplicitViscositySolver::apply(ParticleStore& ps, const NeighbourLists& nei
           dt * kViscosityFactor *
           pairViscosity(nu[i], materials[mat[i]].isSand, nu[j], materials[mat[j]].isSand) * m[i] * m[j] /
           (pairDensity * (r2 + epsilon));
-      const Real c = coefficient * kernel.derivativeOverR(std::sqrt(r2));
+      const Real c = coefficient * neighbours.kernelDerivative[k];  // the lists' dW/dr / r at these positions
       pairScale_[k] = c;
       const Vec3 cx = c * xij;
       xx += cx[0] * xij[0];

@@ -48,10 +48,10 @@ void startDarcyStep(std::size_t particleCount, PorousScratch& scratch) {
 
 namespace {
 // The conductance of i's neighbour slots. The same float expression from
-// either side of a pair (r^2, x.grad W and the harmonic mean do not depend on
-// the order), so the exchange stays antisymmetric.
+// either side of a pair (r^2, x.grad W, the lists' dW/dr / r and the harmonic
+// mean do not depend on the order), so the exchange stays antisymmetric.
 void computeConductance(std::size_t i, const ParticleStore& particles, const NeighbourLists& neighbours,
-                        const CubicSplineKernel& kernel, const std::vector<MaterialParams>& materials,
+                        const std::vector<MaterialParams>& materials,
                         const DarcyParams& params, std::vector<Real>& conductance) {
   const Vec3* x = particles.position.data();
   const MaterialIndex* mat = particles.material.data();
@@ -68,7 +68,7 @@ void computeConductance(std::size_t i, const ParticleStore& particles, const Nei
     const Real r2 = xij.squaredNorm();
     const Real permeability = 2 * mi.permeability * mj.permeability / (mi.permeability + mj.permeability);
     conductance[k] = params.waterDensity * permeability / params.waterViscosity * params.bulkVolume *
-                     laplacianPairWeight(params.bulkVolume, xij, kernel.gradient(xij, std::sqrt(r2)), r2, epsilon);
+                     laplacianPairWeight(params.bulkVolume, xij, neighbours.kernelDerivative[k] * xij, r2, epsilon);
   }
 }
 }  // namespace
@@ -90,6 +90,7 @@ double diffuseStoredWater(ParticleStore& particles, const NeighbourLists& neighb
   const Vec3* x = particles.position.data();
   const MaterialIndex* mat = particles.material.data();
   const Real epsilon = laplacianEpsilon(params.smoothingLength);
+  neighbours.requireKernels("diffuseStoredWater", n);
   // Hydraulic potential (docs/model.md): p(S) = k_p S + k_o max(0, S - 1), the pore
   // pressure where it is solved (0 elsewhere), gravity folded in.
 #pragma omp parallel for schedule(static)
@@ -139,7 +140,7 @@ double diffuseStoredWater(ParticleStore& particles, const NeighbourLists& neighb
     // Both sides of an exchanging pair are active (a wet particle makes its
     // neighbours active), so both compute their slots in the same substep.
     if (!scratch.conductanceReady[i]) {
-      computeConductance(i, particles, neighbours, kernel, materials, params, scratch.conductance);
+      computeConductance(i, particles, neighbours, materials, params, scratch.conductance);
       scratch.conductanceReady[i] = 1;
     }
     for (std::uint32_t k = neighbours.begin(i); k < neighbours.end(i); ++k) {
