@@ -44,10 +44,9 @@ class CubicSplineKernel {
   }
 
   // value(r) and derivativeOverR(r) together, term by term the same
-  // expressions (the same bits), with both pieces computed and one selected
-  // instead of a branch on r: the neighbour search's kernel pass, where the
-  // distances of a jittered lattice make that branch unpredictable
-  // (docs/performance.md).
+  // expressions (GCC fuses them the same way: the same bits), with both
+  // pieces computed and one selected instead of a branch on r, so that the
+  // neighbour search's kernel pass vectorises (docs/performance.md).
   void valueAndDerivativeOverR(Real r, Real& value, Real& derivative) const {
     const Real q = r * invSupport_;
     const Real q2 = q * q;

@@ -88,12 +88,12 @@ namespace {
 #define SILT_SCAN_AVX512 0
 #endif
 
-// Both findNeighbours: with a kernel, the scan keeps each candidate's sorted
-// slot, and right after the query's scan a pass over the kept ones (a third
-// or less of the candidates, still in cache) computes W and dW/dr / r and
-// puts the point's index in the slot. Keeping the squared distance beside
-// every candidate instead (a second store per candidate) made the dam break
-// bench 3 % slower (docs/performance.md).
+// Both findNeighbours: the scan keeps each kept candidate's sorted slot and
+// its squared distance, block by block (below); right after the query's scan,
+// with a kernel, a pass over the kept ones (a third or less of the
+// candidates, still in cache) computes W and dW/dr / r from those distances;
+// then each slot gets its point's index (docs/performance.md, "The scan in
+// blocks of eight").
 void searchNeighbours(const UniformGrid& grid, const std::vector<Vec3>& queries, Real radius,
                       const CubicSplineKernel* kernel, NeighbourLists& lists) {
   const std::size_t n = queries.size();
@@ -151,7 +151,8 @@ void searchNeighbours(const UniformGrid& grid, const std::vector<Vec3>& queries,
         // a trip count (one block for most runs of 5 cells) the branch
         // predictor foresees, where a loop over the run's own length
         // mispredicted its exit once per run. Then a branch-free compaction
-        // of the kept slots, in order (the kernel pass below reads their points).
+        // of the kept slots and their squared distances, in order (the kernel
+        // pass below reads the distances).
 #if SILT_SCAN_AVX512
         // AVX-512VL: the block's squared distances, the mask of the kept
         // ones, and both compressed into place with one instruction each.
@@ -160,7 +161,9 @@ void searchNeighbours(const UniformGrid& grid, const std::vector<Vec3>& queries,
           const __m256 dx = _mm256_sub_ps(vqx, _mm256_loadu_ps(sortedX + k0));
           const __m256 dy = _mm256_sub_ps(vqy, _mm256_loadu_ps(sortedY + k0));
           const __m256 dz = _mm256_sub_ps(vqz, _mm256_loadu_ps(sortedZ + k0));
-          const __m256 d2 = _mm256_fmadd_ps(dz, dz, _mm256_fmadd_ps(dy, dy, _mm256_mul_ps(dx, dx)));
+          // The association and fusing of Eigen's squaredNorm as GCC compiles
+          // it here, x^2 + (z^2 + y^2): the same bits as the scalar search.
+          const __m256 d2 = _mm256_fmadd_ps(dx, dx, _mm256_fmadd_ps(dz, dz, _mm256_mul_ps(dy, dy)));
           const std::uint32_t remaining = last - k0;
           const __mmask8 inRun = remaining >= kBlock ? __mmask8(0xff) : __mmask8((1u << remaining) - 1);
           const __mmask8 keep = _mm256_mask_cmp_ps_mask(inRun, d2, vradius2, _CMP_LT_OQ);
@@ -178,7 +181,7 @@ void searchNeighbours(const UniformGrid& grid, const std::vector<Vec3>& queries,
 #pragma omp simd
           for (int j = 0; j < int(kBlock); ++j) {
             const Real dx = qx - bx[j], dy = qy - by[j], dz = qz - bz[j];
-            distance2[j] = dx * dx + dy * dy + dz * dz;
+            distance2[j] = dx * dx + (dz * dz + dy * dy);  // Eigen's squaredNorm's association
             keep[j] = int(distance2[j] < radius2) & int(j < remaining);
           }
           for (int j = 0; j < kBlock; ++j) {
@@ -193,16 +196,23 @@ void searchNeighbours(const UniformGrid& grid, const std::vector<Vec3>& queries,
       if (kernel) {
         // In whole blocks too (the buffers have kBlock slots to spare past
         // `used`), so that every slot takes the same vector path wherever
-        // its thread's chunk puts it: a loop with a scalar head or tail would
-        // round some slots differently (fused multiply-adds), and the lists
-        // would depend on the thread count. Eigen's packet sqrt, because
-        // std::sqrt's errno keeps a loop scalar.
+        // its thread's chunk puts it: a loop with a scalar head or tail could
+        // round some slots differently, and the lists would depend on the
+        // thread count. The square root is the IEEE one (std::sqrt's errno
+        // keeps a loop scalar; Eigen's packet sqrt for float is an
+        // approximation under its default EIGEN_FAST_MATH). With AVX-512 the
+        // lists are bit for bit those of the scalar search (frames of a tank
+        // and of both sand models' columns compared byte for byte).
         Real* r = squaredDistances.data();
         Real* w = values.data();
         Real* dw = derivatives.data();
         for (std::size_t k = before; k < used; k += kBlock) {
+#if SILT_SCAN_AVX512
+          _mm256_storeu_ps(r + k, _mm256_sqrt_ps(_mm256_loadu_ps(r + k)));  // IEEE, as std::sqrt
+#else
           Eigen::Map<Eigen::Array<Real, kBlock, 1>> distance(r + k);
           distance = distance.sqrt();
+#endif
 #pragma omp simd
           for (int j = 0; j < int(kBlock); ++j) kernel->valueAndDerivativeOverR(r[k + j], w[k + j], dw[k + j]);
         }

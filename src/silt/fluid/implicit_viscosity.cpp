@@ -27,9 +27,10 @@ void ImplicitViscositySolver::multiply(const ParticleStore& ps, const NeighbourL
   }
 }
 
-void ImplicitViscositySolver::apply(ParticleStore& ps, const NeighbourLists& neighbours,
-                                    const CubicSplineKernel& /*kernel: the lists carry it*/, const std::vector<MaterialParams>& materials,
-                                    Real smoothingLength, Real dt, ViscositySolveReport& report) {
+// The kernel parameter is unused: the lists carry dW/dr / r per slot.
+void ImplicitViscositySolver::apply(ParticleStore& ps, const NeighbourLists& neighbours, const CubicSplineKernel&,
+                                    const std::vector<MaterialParams>& materials, Real smoothingLength, Real dt,
+                                    ViscositySolveReport& report) {
   const std::size_t n = ps.size();
   report = {};
   pairScale_.resize(neighbours.index.size());
