@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <vector>
 
 #include "silt/core/kernel.h"
 
@@ -47,5 +48,21 @@ TEST(CubicSplineKernel, GradientIsAntisymmetricAndMatchesFiniteDifference) {
     const CubicSplineKernel k64(Real(0.02));
     const double fd = (double(k64.value(Real(plus.norm()))) - double(k64.value(Real(minus.norm())))) / (2 * h);
     EXPECT_NEAR(g[a], fd, 2e-2 * g.norm());
+  }
+}
+
+// valueAndDerivativeOverR, which the neighbour search's vectorised kernel
+// pass calls, repeats value() and derivativeOverR() term by term so that the
+// lists carry the same bits as the scalar functions give: equal bit for bit
+// over the support and past it, at 0 and at a coincident pair's 1e-10 m.
+TEST(CubicSplineKernel, ValueAndDerivativeTogetherAreTheScalarFunctions) {
+  const CubicSplineKernel kernel(Real(0.04));
+  std::vector<Real> radii = {Real(0), Real(1e-10), Real(1e-9), Real(0.02), Real(0.04)};
+  for (int k = 0; k <= 20000; ++k) radii.push_back(Real(0.044) * Real(k) / Real(20000));
+  for (const Real r : radii) {
+    Real value = -1, derivative = -1;
+    kernel.valueAndDerivativeOverR(r, value, derivative);
+    EXPECT_EQ(value, kernel.value(r)) << "r = " << r;
+    EXPECT_EQ(derivative, kernel.derivativeOverR(r)) << "r = " << r;
   }
 }
