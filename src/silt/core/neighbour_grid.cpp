@@ -69,13 +69,12 @@ void UniformGrid::build(const std::vector<Vec3>& points, const Vec3& origin, con
   // (a vector of cells freshly mapped each step page-faults in every page).
   cellFill_.assign(cellStart_.begin(), cellStart_.end() - 1);
   for (std::size_t i = 0; i < n; ++i) sortedIndex_[cellFill_[cellOfPoint_[i]]++] = std::uint32_t(i);
-  sortedPoint_.resize(n);
-#pragma omp parallel for schedule(static)
-  for (std::size_t k = 0; k < n; ++k) sortedPoint_[k] = points[sortedIndex_[k]];
   for (auto& coordinate : sortedCoordinate_) coordinate.assign(n + kScanBlock, Real(0));
 #pragma omp parallel for schedule(static)
-  for (std::size_t k = 0; k < n; ++k)
-    for (int a = 0; a < 3; ++a) sortedCoordinate_[a][k] = sortedPoint_[k][a];
+  for (std::size_t k = 0; k < n; ++k) {
+    const Vec3& x = points[sortedIndex_[k]];
+    for (int a = 0; a < 3; ++a) sortedCoordinate_[a][k] = x[a];
+  }
 }
 
 namespace {

@@ -28,12 +28,14 @@ class UniformGrid {
   template <typename F>
   void forEachCandidate(const Vec3& x, F&& f) const {
     forEachCandidateRun(x, [&](std::uint32_t begin, std::uint32_t end) {
-      for (std::uint32_t k = begin; k < end; ++k) f(sortedIndex_[k], sortedPoint_[k]);
+      for (std::uint32_t k = begin; k < end; ++k)
+        f(sortedIndex_[k], Vec3(sortedCoordinate_[0][k], sortedCoordinate_[1][k], sortedCoordinate_[2][k]));
     });
   }
 
   // Calls f(begin, end) for each run of contiguous cells around x; the
-  // points of a run are sortedIndex(k), sortedPoint(k) for k in [begin, end).
+  // points of a run are sortedIndex()[k] at sortedCoordinate(axis)[k] for k
+  // in [begin, end).
   template <typename F>
   void forEachCandidateRun(const Vec3& x, F&& f) const {
     const int cx = cellCoordinate(x[0], 0), cy = cellCoordinate(x[1], 1), cz = cellCoordinate(x[2], 2);
@@ -47,8 +49,7 @@ class UniformGrid {
       }
   }
   const std::uint32_t* sortedIndex() const { return sortedIndex_.data(); }
-  const Vec3* sortedPoint() const { return sortedPoint_.data(); }
-  // The same points by coordinate (x, y, z arrays in cell order), each padded
+  // The points by coordinate (x, y, z arrays in cell order), each padded
   // with kScanBlock zeros past the last point, so that a scan may read a whole
   // block past the end of a run.
   const Real* sortedCoordinate(int axis) const { return sortedCoordinate_[axis].data(); }
@@ -76,8 +77,7 @@ class UniformGrid {
   std::vector<std::uint32_t> sortedIndex_;  // point indices sorted by cell
   std::vector<std::uint32_t> cellOfPoint_;
   std::vector<std::uint32_t> cellFill_;  // the counting sort's next slot per cell
-  std::vector<Vec3> sortedPoint_;  // points in cell order
-  std::vector<Real> sortedCoordinate_[3];
+  std::vector<Real> sortedCoordinate_[3];  // the points in cell order, by axis
 };
 
 // Neighbour lists in compressed-row form: the neighbours of query i are
